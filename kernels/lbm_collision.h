@@ -5,6 +5,8 @@
 // Both conserve mass exactly and add the impulse F to the momentum (sum g* c = sum g c + F).
 #pragma once
 
+#include <cmath>
+
 #include "kernels/lbm_equilibrium.h"
 #include "kernels/lbm_view.h"
 
@@ -85,14 +87,47 @@ TS_HD TS_FORCEINLINE void collide_mrt(float f[Q], float drho, float ux, float uy
   f[8] += diag + a_jx + a_qx - a_jy - a_qy - a_xy;
 }
 
+// Smagorinsky subgrid model (Smagorinsky 1963; for lattice Boltzmann Hou, Sterling, Chen &
+// Doolen 1996, Fields Inst. Commun. 6, 151; in MRT Krafczyk, Tölke & Luo 2003, Int. J. Mod.
+// Phys. B 17, 33): the eddy viscosity nu_t = (C Delta)^2 |S| (Delta = 1 lu, |S| = sqrt(2 S:S))
+// is added to the molecular one through a local relaxation time. The strain rate comes from the
+// pre-collision non-equilibrium stress Pi = sum c c (f - f_eq) = -2 rho cs^2 tau S (Chapman–
+// Enskog, first order; the Guo force's O(F u) share of Pi is neglected), so with cs^2 = 1/3
+//   tau = [tau0 + sqrt(tau0^2 + 18 sqrt(2) C^2 |Pi| / rho)] / 2,   |Pi| = sqrt(Pi:Pi).
+// In the MRT moments: tr Pi = e_neq / 3 (e = sum (3|c|^2 - 4) f, rho_neq = 0), Pi_xx - Pi_yy =
+// pxx_neq, Pi_xy = pxy_neq, so Pi:Pi = (e_neq/3)^2 / 2 + pxx_neq^2 / 2 + 2 pxy_neq^2.
+// Returns the local shear rate 1/tau; smag_k = 18 sqrt(2) C^2.
+TS_HD TS_FORCEINLINE float smagorinsky_rate(const float f[Q], float drho, float ux, float uy, float tau0,
+                                            float smag_k) {
+  const float rho = 1.0f + drho;
+  const float ss = f[1] + f[2] + f[3] + f[4];
+  const float sd = f[5] + f[6] + f[7] + f[8];
+  const float e_neq = (-4.0f * f[0] - ss + 2.0f * sd) - (-2.0f * drho + 3.0f * rho * (ux * ux + uy * uy));
+  const float xx_neq = (f[1] - f[2] + f[3] - f[4]) - rho * (ux * ux - uy * uy);
+  const float xy_neq = (f[5] - f[6] + f[7] - f[8]) - rho * ux * uy;
+  const float tr = e_neq * (1.0f / 3.0f);
+  const float pi2 = 0.5f * tr * tr + 0.5f * xx_neq * xx_neq + 2.0f * xy_neq * xy_neq;
+  const float tau = 0.5f * (tau0 + sqrtf(tau0 * tau0 + smag_k * sqrtf(pi2) / rho));
+  return 1.0f / tau;
+}
+
+// s_q of Lambda = (1/s_nu - 1/2)(1/s_q - 1/2) = 3/16 (the host's default, src/lbm/domain.cpp)
+TS_HD TS_FORCEINLINE float s_q_of_lambda(float s_nu) { return 8.0f * (2.0f - s_nu) / (8.0f - s_nu); }
+
 // the collision of a domain's model, on shifted populations g, with the force density (fx, fy)
 TS_HD TS_FORCEINLINE void collide(const DomainParams& p, float g[Q], float fx, float fy) {
   float drho, ux, uy;
   macroscopic_guo_shifted(g, fx, fy, drho, ux, uy);
-  if (p.collision == collision_mrt)
-    collide_mrt(g, drho, ux, uy, fx, fy, p.s_nu, p.s_e, p.s_eps, p.s_q);
-  else
+  if (p.collision == collision_mrt) {
+    if (p.smag_k > 0.0f) {
+      const float s_nu = smagorinsky_rate(g, drho, ux, uy, p.tau0, p.smag_k);
+      collide_mrt(g, drho, ux, uy, fx, fy, s_nu, p.s_e, p.s_eps, p.s_q_tied ? s_q_of_lambda(s_nu) : p.s_q);
+    } else {
+      collide_mrt(g, drho, ux, uy, fx, fy, p.s_nu, p.s_e, p.s_eps, p.s_q);
+    }
+  } else {
     collide_bgk(g, drho, ux, uy, fx, fy, p.s_nu);
+  }
 }
 
 }  // namespace lbm

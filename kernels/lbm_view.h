@@ -34,6 +34,12 @@ struct DomainParams {
   float s_e;         // MRT energy rate
   float s_eps;       // MRT energy-square rate
   float s_q;         // MRT energy-flux rate
+  // Smagorinsky subgrid viscosity (MRT only): smag_k = 18 sqrt(2) C^2, 0 = off (the plain
+  // kernel, bitwise); tau0 = 1/s_nu, the molecular relaxation time; s_q_tied = 1 when s_q
+  // follows the local s_nu through Lambda = 3/16 (src/lbm/domain.h)
+  float smag_k;
+  float tau0;
+  int s_q_tied;
   float fx, fy;      // uniform body force density [lattice force per node]
   int frozen;        // 1: not advanced any more (diverged, or frozen by the host)
   EdgeParams edge[4];

@@ -6,6 +6,9 @@
 #                                                # troutsweep, test_gpu and the shared libraries the
 #                                                # device lacks into .device/ (git-ignored)
 #   bash tools/gpu_check.sh --fsi                # THERE: the coupled episodes (reference modes, cdt_phase)
+#   bash tools/gpu_check.sh --jobs FILE          # THERE: the troutsweep command lines of FILE (one per
+#                                                # line, '#' comments; $OUT expands), GPU_JOBS at a time,
+#                                                # each limited to JOB_TIMEOUT_S s; one summary log
 #   bash tools/gpu_check.sh --run                # THERE, in the repository root: run the gpu tests,
 #                                                # `troutsweep validate --suite full --backend cuda`
 #                                                # (when it exists) and `troutsweep bench --backend cuda`;
@@ -111,9 +114,49 @@ fsi() {
   "$bin/troutsweep" status "$out/cdt_phase.h5" 2>&1 | head -12
 }
 
+# Concurrent troutsweep jobs (experiments, several studies at once): each line of FILE is the
+# argument list of one `troutsweep` call. Logs: $OUT/jobs.log (all jobs' progress tails and, for
+# `run` jobs, `troutsweep status` of their results file, the first --out argument) — one file, since
+# only a few files come back from the device. Results files are kept under $OUT/jobs/.
+run_jobs() {
+  local file="$1" out="${OUT:-out}"
+  mkdir -p "$out/jobs"
+  export LD_LIBRARY_PATH="$PWD/.device/lib${LD_LIBRARY_PATH:+:$LD_LIBRARY_PATH}"
+  export OUT="$out"
+  local bin=$PWD/.device/bin par="${GPU_JOBS:-8}" limit="${JOB_TIMEOUT_S:-480}"
+  local t0=$SECONDS k=0
+  { echo "== device"; nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>&1 || true; } > "$out/jobs.log"
+  while IFS= read -r line || [ -n "$line" ]; do
+    line="${line%%#*}"
+    [ -z "${line// /}" ] && continue
+    k=$((k + 1))
+    while [ "$(jobs -rp | wc -l)" -ge "$par" ]; do sleep 1; done
+    eval "set -- $line"
+    ( s0=$SECONDS; OMP_NUM_THREADS="${JOB_THREADS:-2}" timeout "$limit" "$bin/troutsweep" "$@" > "$out/jobs/$k.log" 2>&1
+      echo "exit $? after $((SECONDS - s0)) s" >> "$out/jobs/$k.log" ) &
+    echo "job $k started at $((SECONDS - t0)) s: troutsweep $line" >> "$out/jobs.log"
+  done < "$file"
+  wait
+  echo "all $k jobs done after $((SECONDS - t0)) s" >> "$out/jobs.log"
+  for i in $(seq 1 "$k"); do
+    {
+      echo; echo "==== job $i: $(sed -n "${i}p" <(grep -v -E '^[[:space:]]*(#|$)' "$file"))"
+      grep -v -E '^\[|ETA|^ *[0-9.]+ s / ' "$out/jobs/$i.log" | tail -45
+      local res
+      res="$(grep -v -E '^[[:space:]]*(#|$)' "$file" | sed -n "${i}p" | grep -o -E -- '--out [^ ]+' | head -1 | cut -d' ' -f2)"
+      res="$(eval echo "$res")"
+      if grep -v -E '^[[:space:]]*(#|$)' "$file" | sed -n "${i}p" | grep -q -E '^ *run ' && [ -f "$res" ]; then
+        "$bin/troutsweep" status "$res" --points 2>&1 | head -40
+      fi
+    } >> "$out/jobs.log"
+  done
+  cat "$out/jobs.log"
+}
+
 case "$mode" in
   --pack) shift; pack "$@" ;;
   --run) run ;;
   --fsi) fsi ;;
-  *) sed -n '2,19p' "$0"; exit 2 ;;
+  --jobs) shift; run_jobs "$@" ;;
+  *) sed -n '2,22p' "$0"; exit 2 ;;
 esac

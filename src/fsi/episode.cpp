@@ -126,6 +126,8 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
   d.ny = cfg_.ny();
   d.nu_lu = units_.viscosity_to_lattice(cfg_.viscosity_m2_s);
   d.collision = cfg_.collision == Collision::mrt ? lbm::Collision::mrt : lbm::Collision::bgk;
+  if (cfg_.mrt_s_q) d.mrt.s_q = static_cast<float>(*cfg_.mrt_s_q);
+  d.smagorinsky_c = cfg_.smagorinsky_c;
   d.edges[lbm::edge_left].kind = lbm::edge_wall;
   d.edges[lbm::edge_bottom].kind = lbm::edge_wall;
   d.edges[lbm::edge_top].kind = lbm::edge_wall;

@@ -59,6 +59,13 @@ struct EpisodeConfig {
   // tip flow reaches ~0.3 lu/ts, Ma ≈ 0.5, at 1; COUPLING.md) at the cost of 1/scale more steps
   // and a lattice viscosity (τ − 1/2) smaller by the same factor
   double time_step_scale = 1.0;
+  // MRT energy-flux rate s_q; unset: s_q = 8(2 − s_ν)/(8 − s_ν) (Λ = 3/16, exact half-way
+  // bounce-back walls), which tends to 0 as τ → 1/2 and then leaves the ghost (energy-flux) modes
+  // undamped (COUPLING.md); a value in (0, 2) fixes it
+  std::optional<double> mrt_s_q;
+  // Smagorinsky constant of a subgrid eddy viscosity in the MRT kernel (lbm::DomainConfig::
+  // smagorinsky_c); 0 = off
+  double smagorinsky_c = 0.0;
 
   // domain and placement, in body lengths
   double domain_length_l = 15.0;

@@ -41,6 +41,9 @@ DomainParams DomainConfig::params() const {
   p.s_e = mrt.s_e;
   p.s_eps = mrt.s_eps;
   p.s_q = s_q();
+  p.smag_k = static_cast<float>(18.0 * std::sqrt(2.0) * smagorinsky_c * smagorinsky_c);
+  p.tau0 = static_cast<float>(relaxation_time());
+  p.s_q_tied = mrt.s_q < 0.0f ? 1 : 0;
   p.fx = force_x;
   p.fy = force_y;
   p.frozen = 0;
@@ -97,6 +100,11 @@ void BatchConfig::validate() const {
       check_rate(d, "s_eps", c.mrt.s_eps);
       if (c.mrt.s_q >= 0.0f) check_rate(d, "s_q", c.mrt.s_q);
     }
+    if (!(std::isfinite(c.smagorinsky_c) && c.smagorinsky_c >= 0.0 && c.smagorinsky_c <= 1.0))
+      fail(d, "smagorinsky_c", "a Smagorinsky constant in [0, 1] (typically 0.1-0.2; 0 = off)", str(c.smagorinsky_c));
+    if (c.smagorinsky_c > 0.0 && c.collision != Collision::mrt)
+      fail(d, "smagorinsky_c", "0 with the BGK collision (the subgrid model is implemented in the MRT kernel)",
+           str(c.smagorinsky_c));
     if (!std::isfinite(c.force_x)) fail(d, "force_x", "a finite force density", str(c.force_x));
     if (!std::isfinite(c.force_y)) fail(d, "force_y", "a finite force density", str(c.force_y));
     // edges

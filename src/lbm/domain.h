@@ -61,6 +61,10 @@ struct DomainConfig {
   MrtRates mrt;
   std::array<EdgeConfig, 4> edges;  // indexed by lbm::Edge: left, right, bottom, top
   float force_x = 0.0f, force_y = 0.0f;  // uniform body force density [lattice force per node]
+  // Smagorinsky constant C of a subgrid eddy viscosity (C Delta)^2 |S| added to the molecular one
+  // (kernels/lbm_collision.h, smagorinsky_rate); MRT only; 0 = off (the plain kernel, bitwise).
+  // Typical C: 0.1-0.2.
+  double smagorinsky_c = 0.0;
   InitialCondition init;
 
   double relaxation_time() const { return tau > 0.0 ? tau : 3.0 * nu_lu + 0.5; }

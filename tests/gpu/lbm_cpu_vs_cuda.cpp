@@ -18,7 +18,8 @@ using namespace lbm;
 
 constexpr int kNx = 96, kNy = 64, kSteps = 300;
 
-// four domains that between them use every edge condition and both collision models
+// six domains that between them use every edge condition, both collision models and the
+// Smagorinsky subgrid model
 BatchConfig mixed_batch() {
   BatchConfig c;
   DomainConfig d;
@@ -64,6 +65,19 @@ BatchConfig mixed_batch() {
   d.tau = 0.52;
   d.force_y = 5e-6f;
   c.domains.push_back(d);
+  // 4: Smagorinsky subgrid viscosity (local tau and tied s_q), sheared by a moving lid, tau near 1/2
+  d = DomainConfig{};
+  d.nx = kNx;
+  d.ny = kNy;
+  d.tau = 0.505;
+  d.smagorinsky_c = 0.15;
+  d.edges[edge_left].kind = d.edges[edge_right].kind = edge_periodic;
+  d.edges[edge_top].ux = 0.05f;
+  c.domains.push_back(d);
+  // 5: the same with a fixed energy-flux rate (the episode default)
+  d.mrt.s_q = 1.9f;
+  d.smagorinsky_c = 0.1;
+  c.domains.push_back(d);
   return c;
 }
 
@@ -97,7 +111,7 @@ std::unique_ptr<Solver> prepared(Backend backend, const std::vector<float>& f0) 
 TEST(LbmCpuVsCuda, RandomFieldsAgreeWithinOneInTenThousandth) {
   if (cuda_device_count() == 0) GTEST_SKIP() << "no CUDA device";
   std::printf("device: %s\n", cuda_device_name(0).c_str());
-  const std::vector<float> f0 = random_populations(4);
+  const std::vector<float> f0 = random_populations(static_cast<int>(mixed_batch().size()));
   auto cpu = prepared(Backend::cpu, f0);
   auto gpu = prepared(Backend::cuda, f0);
   cpu->step(kSteps);
@@ -111,7 +125,7 @@ TEST(LbmCpuVsCuda, RandomFieldsAgreeWithinOneInTenThousandth) {
   }
   // velocities relative to the largest speed of each domain
   double max_rel_u = 0.0;
-  for (int d = 0; d < 4; ++d) {
+  for (int d = 0; d < static_cast<int>(mixed_batch().size()); ++d) {
     const Fields fa = cpu->macroscopic(d), fb = gpu->macroscopic(d);
     double umax = 0.0;
     for (std::size_t i = 0; i < fa.ux.size(); ++i) umax = std::max(umax, std::hypot(fa.ux[i], fa.uy[i]) * 1.0);
