@@ -151,10 +151,12 @@ void print_summary(const body::Anatomy& a, const io::Units& u, const std::string
                 mu.area_m2 * 1e6, mu.params.f0_n, mu.params.axial_stiffness_n_m);
   }
   if (!(m.f0_n > 0.0))
-    std::printf("  (f0 above: stress x area of the model. The fluid-structure episodes of `simulate` and `run` use\n"
-                "   f0 = %g N for every myomere, the calibration of docs/COUPLING.md, unless the model sets "
-                "muscles/f0_n.)\n",
-                fsi::kCalibratedF0N);
+    std::printf("  (f0 above: stress x area with the model's stress %g Pa. The fluid-structure episodes of\n"
+                "   `simulate` and `run` use the calibrated stress %g Pa, f0 = %.3g ... %.3g N, docs/COUPLING.md,\n"
+                "   unless the model sets muscles/stress_pa or a uniform muscles/f0_n.)\n",
+                m.muscle_stress_pa, fsi::kCalibratedMuscleStressPa,
+                fsi::kCalibratedMuscleStressPa * a.muscles[0].area_m2,
+                fsi::kCalibratedMuscleStressPa * a.muscles[muscle::kActuators / 2 - 1].area_m2);
 }
 
 // runs argv (no shell); returns the exit status, -1 if it could not run

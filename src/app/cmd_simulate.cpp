@@ -160,7 +160,7 @@ int run_simulate(const Options& o) {
   else what << "pattern " << pattern.mode_name() << " (phase lag " << pattern.phase_lag_deg() << " deg)";
   std::cerr << "troutsweep simulate: " << what.str() << ", " << cfg.nx() << " x "
             << cfg.ny() << " nodes, dt = " << batch.units().dt_s * 1e3 << " ms, " << cfg.steps(m.length_m)
-            << " steps, f0 = " << (m.f0_n > 0 ? fmt_g(m.f0_n) + " N" : std::string("stress x area")) << ", backend " << backend << " ("
+            << " steps, f0 = " << (m.f0_n > 0 ? fmt_g(m.f0_n) + " N" : fmt_g(m.muscle_stress_pa) + " Pa x muscle area") << ", backend " << backend << " ("
             << hardware << ")\n";
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
@@ -252,7 +252,7 @@ const app::Registrar reg{
       sub.add_option("--out", o->out, "results file (default results/simulate_<mode>.h5)");
       sub.add_option("--snapshots", o->snapshots, "vorticity snapshots (XDMF + HDF5 beside --out)");
       sub.add_flag("--prescribed", o->prescribed, "prescribed carangiform travelling wave instead of the muscles");
-      sub.add_option("--f0", o->f0, "muscle peak force [N] (default: the calibrated value)");
+      sub.add_option("--f0", o->f0, "one peak force [N] for every myomere (default: the calibrated 5 kPa x muscle area)");
       sub.add_option("--viscosity", o->viscosity, "kinematic viscosity [m^2/s] (default 1e-6, water)");
       sub.add_option("--episode", o->episode_json, "more episode settings: a JSON object or file");
       sub.add_option("--model", o->model_json, "body model overrides: a JSON object or file");

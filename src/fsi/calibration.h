@@ -1,7 +1,11 @@
 // The calibrated muscle peak force of the digital trout (docs/COUPLING.md, "Calibration of f0").
 //
-// f0 is the one model parameter SPEC §4 leaves to calibration. The episode applies this value
-// to every muscle unless the study's `model` sets `muscles/f0_n` itself. One calibration for
+// f0 is the one model parameter SPEC §4 leaves to calibration. It is calibrated as one specific
+// stress σ: every myomere gets f0_i = σ · A_i (A_i its muscle cross-section, body::Model), so
+// that the force follows the anatomy like the body's stiffness does — a uniform f0 bends only
+// the thin, soft tail (the joint stiffness falls 100× from the head to the tail) and gives a
+// standing wave instead of a travelling one (COUPLING.md). The episode applies σ unless the
+// study's `model` sets `muscles/stress_pa` or a uniform `muscles/f0_n` itself. One calibration for
 // the model, not per point: with the typical pattern 60-41-220 (TBC 0.5 s) the fish must beat
 // its tail with a trout-like peak-to-peak amplitude of 0.15–0.25 L (Webb, Kostecki & Stevens
 // 1984, J. Exp. Biol. 109, 77: ~0.2 L in steady swimming of rainbow trout; Bainbridge 1958,
@@ -11,12 +15,12 @@
 
 namespace fsi {
 
-// calibrated peak isometric force of each myomere [N]
-inline constexpr double kCalibratedF0N = 0.05;
+// calibrated specific muscle stress [Pa]: f0_i = σ A_i, 0.18 N (myomere 0) ... 0.012 N (myomere 6)
+inline constexpr double kCalibratedMuscleStressPa = 5.0e3;
 
 // the resolution [lu/L], viscosity [m²/s] and episode length [s] the calibration was done at
-inline constexpr double kCalibrationResolutionLu = 40.0;
-inline constexpr double kCalibrationViscosityM2S = 1.0e-5;
+inline constexpr double kCalibrationResolutionLu = 100.0;
+inline constexpr double kCalibrationViscosityM2S = 1.0e-6;
 inline constexpr double kCalibrationDurationS = 2.0;
 
 }  // namespace fsi

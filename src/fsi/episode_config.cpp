@@ -159,8 +159,13 @@ EpisodeConfig parse_episode_config(const nlohmann::json& j, const std::string& s
   if (j.contains("collision"))
     c.collision = choice(j, "collision", {"mrt", "bgk"}, s, p) == "mrt" ? Collision::mrt : Collision::bgk;
   if (j.contains("time_step_scale")) c.time_step_scale = number(j, "time_step_scale", 0.0, 1.0, true, s, p);
-  if (j.contains("mrt_s_q")) c.mrt_s_q = number(j, "mrt_s_q", 0.0, 2.0, true, s, p);
-  if (j.contains("smagorinsky_c")) c.smagorinsky_c = number(j, "smagorinsky_c", 0.0, 1.0, true, s, p);
+  if (j.contains("mrt_s_q")) {
+    if (j.at("mrt_s_q").is_null())
+      c.mrt_s_q.reset();
+    else
+      c.mrt_s_q = number(j, "mrt_s_q", 0.0, 2.0, true, s, p);
+  }
+  if (j.contains("smagorinsky_c")) c.smagorinsky_c = number(j, "smagorinsky_c", 0.0, 1.0, false, s, p);
   if (j.contains("domain_length_l")) c.domain_length_l = number(j, "domain_length_l", 2.0, 200.0, false, s, p);
   if (j.contains("domain_height_l")) c.domain_height_l = number(j, "domain_height_l", 1.0, 100.0, false, s, p);
   if (j.contains("snout_x_l")) c.snout_x_l = number(j, "snout_x_l", 0.0, 200.0, true, s, p);
@@ -202,10 +207,12 @@ void validate(const EpisodeConfig& c, const std::string& source, const std::stri
       << " gives a relaxation time tau = " << tau << "; expected tau > 0.5001 (raise the viscosity or the resolution)";
     throw ConfigError(where(source, pointer + "/viscosity_m2_s") + m.str());
   }
-  if (c.smagorinsky_c > 0.0 && c.collision != Collision::mrt)
-    throw ConfigError(where(source, pointer + "/smagorinsky_c") +
-                      "expected 0 with \"collision\": \"bgk\" (the subgrid model is part of the MRT kernel), found " +
-                      std::to_string(c.smagorinsky_c) + "; use \"collision\": \"mrt\" or drop smagorinsky_c");
+  if (c.smagorinsky_c > 0.0 && c.collision != Collision::mrt) {
+    std::ostringstream m;
+    m << "expected 0 with \"collision\": \"bgk\" (the subgrid model is part of the MRT kernel), found "
+      << c.smagorinsky_c << "; set \"smagorinsky_c\": 0 (its default is 0.1) or use \"collision\": \"mrt\"";
+    throw ConfigError(where(source, pointer + "/smagorinsky_c") + m.str());
+  }
   const double margin = c.wall_margin_l;
   if (!(c.snout_x_l - margin > 0.0 && c.snout_x_l + 1.0 < c.domain_length_l)) {
     std::ostringstream m;

@@ -55,17 +55,22 @@ struct EpisodeConfig {
                                    // body/fluid mass ratio do not change with the resolution
   Collision collision = Collision::mrt;
   // lattice time step as a fraction of the acoustic-scaling one (1 ms · 100/N, SPEC §1, at which
-  // 1 lu/ts = 1 m/s): < 1 lowers the lattice Mach number of the body's motion (the thin tail's
-  // tip flow reaches ~0.3 lu/ts, Ma ≈ 0.5, at 1; COUPLING.md) at the cost of 1/scale more steps
-  // and a lattice viscosity (τ − 1/2) smaller by the same factor
-  double time_step_scale = 1.0;
-  // MRT energy-flux rate s_q; unset: s_q = 8(2 − s_ν)/(8 − s_ν) (Λ = 3/16, exact half-way
-  // bounce-back walls), which tends to 0 as τ → 1/2 and then leaves the ghost (energy-flux) modes
-  // undamped (COUPLING.md); a value in (0, 2) fixes it
-  std::optional<double> mrt_s_q;
+  // 1 lu/ts = 1 m/s): < 1 lowers the lattice Mach number of the body's motion at the cost of
+  // 1/scale more steps and a lattice viscosity (τ − 1/2) smaller by the same factor. Default 0.5
+  // (0.5 ms at 100 lu/L): at 1 the flow round the thin tail's tip passes the lattice's 0.3 lu/ts
+  // (Ma ≈ 0.5) within ~1 s of a strong pattern and the episode ends as diverged (COUPLING.md).
+  // Activation times stay in ts of 1 ms (SPEC §1), whatever the lattice step.
+  double time_step_scale = 0.5;
+  // MRT energy-flux rate s_q, default 1.9 (Lallemand & Luo 2000, §IV). JSON null selects the
+  // lattice default s_q = 8(2 − s_ν)/(8 − s_ν) (Λ = 3/16, exact half-way bounce-back walls), which
+  // tends to 0 as τ → 1/2 (0.016 in water at 100 lu/L) and then leaves the ghost (energy-flux)
+  // modes undamped: grid-scale noise at the thin tail grows until the episode diverges (COUPLING.md)
+  std::optional<double> mrt_s_q = 1.9;
   // Smagorinsky constant of a subgrid eddy viscosity in the MRT kernel (lbm::DomainConfig::
-  // smagorinsky_c); 0 = off
-  double smagorinsky_c = 0.0;
+  // smagorinsky_c); 0 = off. Default 0.1: at 100 lu/L the boundary layer of a trout at Re ~ 1e4
+  // is about one lattice spacing thick and water (τ ≈ 0.5015 at the default step) is
+  // under-resolved; with the closure the episodes in water run stably (COUPLING.md)
+  double smagorinsky_c = 0.1;
 
   // domain and placement, in body lengths
   double domain_length_l = 15.0;

@@ -6,7 +6,8 @@ namespace fsi {
 
 body::Model episode_model(const nlohmann::json& overrides, const std::string& source) {
   body::Model m;
-  if (kCalibratedF0N > 0.0) m.f0_n = kCalibratedF0N;
+  m.f0_n = 0.0;  // f0 = stress · area
+  m.muscle_stress_pa = kCalibratedMuscleStressPa;
   if (!overrides.is_null() && !(overrides.is_object() && overrides.empty())) m.apply_overrides(overrides, source);
   return m;
 }

@@ -52,9 +52,9 @@ TEST(BenchCli, FluidAndEpisodeTablesWithJson) {
   }
   ASSERT_EQ(j["episodes"].size(), 2u);
   for (const auto& e : j["episodes"]) {
-    // a 10 s episode at 20 lu/L has dt = 1 ms · 100/20 = 5 ms: 2000 steps
-    EXPECT_EQ(e["steps_per_episode"].get<double>(), 2000.0);
-    const double per_hour = 3600.0 * e["batch"].get<int>() / (e["s_per_step"].get<double>() * 2000.0);
+    // a 10 s episode at 20 lu/L has dt = 1 ms · 100/20 × time_step_scale 0.5 = 2.5 ms: 4000 steps
+    EXPECT_EQ(e["steps_per_episode"].get<double>(), 4000.0);
+    const double per_hour = 3600.0 * e["batch"].get<int>() / (e["s_per_step"].get<double>() * 4000.0);
     EXPECT_NEAR(e["episodes_per_hour"].get<double>(), per_hour, 1e-9 * per_hour);
   }
   std::filesystem::remove_all(dir);

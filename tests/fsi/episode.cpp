@@ -18,9 +18,11 @@ const int kOneThread = fsi_test::one_thread();
 
 using fsi_test::coarse;
 
-// the trout with f0 = 0.05 N (tail amplitude ≈ 0.17 L at this resolution, COUPLING.md)
-std::unique_ptr<fsi::BodyPort> trout(const fsi::EpisodeConfig& c, double f0_n = 0.05) {
-  body::Model m = fsi::episode_model(nlohmann::json{{"muscles", {{"f0_n", f0_n}}}}, "test");
+// the episodes' trout (the calibrated muscle stress, fsi/calibration.h), or one with a uniform
+// f0 [N] when f0_n > 0
+std::unique_ptr<fsi::BodyPort> trout(const fsi::EpisodeConfig& c, double f0_n = 0.0) {
+  body::Model m = fsi::episode_model(
+      f0_n > 0.0 ? nlohmann::json{{"muscles", {{"f0_n", f0_n}}}} : nlohmann::json::object(), "test");
   return std::make_unique<fsi::TroutBody>(m, fsi::initial_placement(c, m.length_m));
 }
 
@@ -148,7 +150,12 @@ TEST(Episode, ExcitationMovesItForwardAndMirrorMirrorsTheCourse) {
   // right swapped. The domain and the fish are symmetric about the mid-height line, so the
   // second course must be the mirror image of the first (y − y_mid and heading − π change
   // sign) to round-off; both must swim forward (−x).
-  auto c = coarse(1.0);
+  // At the default resolution (100 lu/L, in the small test domain, water): at 40 lu/L the tail's
+  // excursion is no wider than the IB kernel and the muscle-driven fish does not advance
+  // (COUPLING.md).
+  auto c = coarse(1.5);
+  c.resolution_lu = 100;
+  c.viscosity_m2_s = 1.0e-6;
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(trout(c));
   bodies.push_back(trout(c));
@@ -164,7 +171,7 @@ TEST(Episode, ExcitationMovesItForwardAndMirrorMirrorsTheCourse) {
   batch.body(0).com(x0, y0, u0, v0);
   batch.body(1).com(x1, y1, u1, v1);
   const double h0 = batch.body(0).heading_rad() - M_PI, h1 = batch.body(1).heading_rad() - M_PI;
-  std::printf("60-41-220 for 2 cycles: U_mean %.4f BL/s, tail amplitude %.3f L, drift %+.2e L, heading %+.3f deg;"
+  std::printf("60-41-220 for 3 cycles at 100 lu/L: U_mean %.4f BL/s, tail amplitude %.3f L, drift %+.2e L, heading %+.3f deg;"
               " mirrored drift %+.2e L, heading %+.3f deg\n",
               metric(r[0], "u_mean_bl_s"), metric(r[0], "tail_amplitude_pp_l"), (y0 - y_mid) / 0.1,
               h0 * 180 / M_PI, (y1 - y_mid) / 0.1, h1 * 180 / M_PI);

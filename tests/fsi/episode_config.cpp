@@ -23,17 +23,25 @@ TEST(EpisodeConfig, DefaultsAreSpecSection6) {
   EXPECT_DOUBLE_EQ(c.snout_x_l, 10.0);
   EXPECT_DOUBLE_EQ(c.snout_y(), 2.5);
   EXPECT_DOUBLE_EQ(c.heading_deg, 180.0);
-  EXPECT_EQ(c.steps(), 10000);  // 10 s at 1 ms per step (SPEC §1)
-  EXPECT_NEAR(c.units().tau(c.viscosity_m2_s), 0.503, 1e-12);
+  // 10 s at 0.5 ms per step: the SPEC §1 step of 1 ms halved (time_step_scale 0.5, the flow
+  // round the tail tip exceeds the lattice's speed limit at 1 ms, COUPLING.md)
+  EXPECT_DOUBLE_EQ(c.time_step_scale, 0.5);
+  EXPECT_EQ(c.steps(), 20000);
+  EXPECT_NEAR(c.units().tau(c.viscosity_m2_s), 0.5015, 1e-12);
+  EXPECT_DOUBLE_EQ(c.smagorinsky_c, 0.1);
+  ASSERT_TRUE(c.mrt_s_q.has_value());
+  EXPECT_DOUBLE_EQ(*c.mrt_s_q, 1.9);
+  // null selects the lattice's tied s_q (Lambda = 3/16)
+  EXPECT_FALSE(fsi::parse_episode_config(nlohmann::json::parse(R"({"mrt_s_q": null})"), "s.json").mrt_s_q);
 }
 
 TEST(EpisodeConfig, FluidDepthStaysInMetresAcrossResolutions) {
   auto c = fsi::parse_episode_config(nlohmann::json::parse(R"({"resolution_lu": 40})"), "s.json");
   io::Units u = c.units();
   EXPECT_DOUBLE_EQ(u.dx_m(), 2.5e-3);
-  EXPECT_DOUBLE_EQ(u.dt_s, 2.5e-3);  // acoustic scaling
+  EXPECT_DOUBLE_EQ(u.dt_s, 1.25e-3);  // acoustic scaling (2.5 ms) x time_step_scale 0.5
   EXPECT_DOUBLE_EQ(u.depth_m, 1.0e-3);
-  EXPECT_EQ(c.steps(), 4000);
+  EXPECT_EQ(c.steps(), 8000);
 }
 
 TEST(EpisodeConfig, TimeStepScaleShrinksTheStepAndTheLatticeViscosity) {
@@ -50,6 +58,14 @@ TEST(EpisodeConfig, TimeStepScaleShrinksTheStepAndTheLatticeViscosity) {
   EXPECT_NEAR(u.tau(1e-5) - 0.5, 0.25 * (io::Units::for_resolution(40).tau(1e-5) - 0.5), 1e-12);
   EXPECT_FALSE(c.ib_warm_start);
   EXPECT_NE(error_of(R"({"time_step_scale": 0})").find("time_step_scale"), std::string::npos);
+}
+
+TEST(EpisodeConfig, SmagorinskyNeedsMrtAndEnergyFluxRateIsARate) {
+  std::string e = error_of(R"({"collision": "bgk"})");
+  EXPECT_NE(e.find("/episode/smagorinsky_c"), std::string::npos) << e;  // the default C = 0.1 needs MRT
+  EXPECT_EQ(error_of(R"({"collision": "bgk", "smagorinsky_c": 0})"), "");
+  e = error_of(R"({"mrt_s_q": 2.5})");
+  EXPECT_NE(e.find("/episode/mrt_s_q: expected a number in (0, 2]"), std::string::npos) << e;
 }
 
 TEST(EpisodeConfig, UnknownKeyNamesNearestValidKey) {
