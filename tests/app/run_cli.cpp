@@ -136,10 +136,12 @@ TEST(RunCli, DifferentStudyOnTheSameFileIsRefusedUnlessRestart) {
 TEST(RunCli, StatusWorksOnAPartialRun) {
   const std::string d = temp_dir("partial");
   std::string slow = kStudy;
-  slow.replace(slow.find("\"surrogate\": {"), 14, "\"surrogate\": {\"delay_ms\": 40, ");
+  slow.replace(slow.find("\"surrogate\": {"), 14, "\"surrogate\": {\"delay_ms\": 100, ");
   const std::string study = write(d + "/p.json", slow);
-  // SIGINT after a while: the run stops after flushing, exit status 130
-  auto r = sh("timeout --preserve-status -s INT 0.6 " + kBin + " run " + study + " --out " + d + "/p.h5");
+  // SIGINT once the first point is journaled (not after a fixed delay: on a loaded machine the
+  // process may not have started its run by then): the run stops after flushing, exit status 130
+  auto r = sh("(" + kBin + " run " + study + " --out " + d + "/p.h5 & pid=$!; " + "for i in $(seq 400); do [ -s " + d +
+              "/p.h5.journal ] && break; sleep 0.05; done; kill -INT $pid; wait $pid)");
   EXPECT_EQ(r.rc, 130) << r.text;
   EXPECT_NE(r.text.find("run the same command again to continue"), std::string::npos) << r.text;
   auto s = sh(kBin + " status " + d + "/p.h5");
