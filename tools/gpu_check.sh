@@ -83,10 +83,11 @@ run() {
   exit "$status"
 }
 
-# The coupled episodes on the GPU: the four reference modes as one batch (studies/reference_modes.json,
-# water, SPEC defaults) and, at the same time in a second process, the same modes at ν = 1e-5 m²/s
-# (the viscosity at which the thin tail stays stable, docs/COUPLING.md); then studies/cdt_phase.json
-# for what is left of FSI_CDT_S seconds (default 300; killed at the limit, it resumes on the next call).
+# The coupled episodes on the GPU with the episode defaults (water, 100 lu/L): the four reference
+# modes as one batch (studies/reference_modes.json) and, at the same time in a second process, the
+# prescribed carangiform wave for 10 s; then studies/cdt_phase.json for what is left of FSI_CDT_S
+# seconds (default 300; killed at the limit, it resumes on the next call when its results file,
+# $OUT/cdt_phase.h5 and its .journal, is put back at CDT_PHASE_FROM).
 fsi() {
   local out="${OUT:-out}"
   mkdir -p "$out"
@@ -94,20 +95,19 @@ fsi() {
   local bin=.device/bin
   echo "== device"; nvidia-smi --query-gpu=name,memory.total --format=csv,noheader 2>&1 || true
   local t0=$SECONDS
-  ( for m in 139-1-90 60-41-220 1-1-250 9-1-100; do
-      "$bin/troutsweep" simulate --mode "$m" --duration 10 --backend cuda --viscosity 1e-5 --quiet \
-        --out "$out/nu1e-5_$m.h5" > "$out/simulate_nu1e-5_$m.log" 2>&1 &
-    done; wait ) &
-  local visc=$!
+  "$bin/troutsweep" simulate --prescribed --duration 10 --backend cuda --quiet --out "$out/prescribed.h5" \
+    > "$out/simulate_prescribed.log" 2>&1 &
+  local presc=$!
   "$bin/troutsweep" run studies/reference_modes.json --backend cuda --out "$out/reference_modes.h5" 2>&1 | tail -3
-  echo "reference modes (water) done after $((SECONDS - t0)) s"
-  "$bin/troutsweep" status "$out/reference_modes.h5" 2>&1
-  wait "$visc"
-  echo "nu = 1e-5 modes done after $((SECONDS - t0)) s"
-  for m in 139-1-90 60-41-220 1-1-250 9-1-100; do
-    echo "-- $m, nu = 1e-5"; grep -E "status|^(u_mean_bl_s|u_cruise_bl_s|work_active_j|re|strouhal|tail_amplitude_pp_l|simulated_s|wall_time_s) " "$out/simulate_nu1e-5_$m.log"
-  done
-  rm -f "$out"/nu1e-5_*.h5
+  echo "reference modes done after $((SECONDS - t0)) s"
+  "$bin/troutsweep" status "$out/reference_modes.h5" --points 2>&1
+  wait "$presc"
+  echo "-- prescribed wave, done after $((SECONDS - t0)) s"; grep -v "^wrote" "$out/simulate_prescribed.log"
+  rm -f "$out/prescribed.h5"
+  if [ -n "${CDT_PHASE_FROM:-}" ] && [ -f "$CDT_PHASE_FROM" ]; then
+    cp "$CDT_PHASE_FROM" "$out/cdt_phase.h5"
+    [ -f "$CDT_PHASE_FROM.journal" ] && cp "$CDT_PHASE_FROM.journal" "$out/cdt_phase.h5.journal"
+  fi
   local t1=$SECONDS
   timeout "${FSI_CDT_S:-300}" "$bin/troutsweep" run studies/cdt_phase.json --backend cuda --out "$out/cdt_phase.h5" 2>&1 | tail -4
   echo "cdt_phase: $((SECONDS - t1)) s of wall time in this call"

@@ -7,6 +7,22 @@ cd "$(dirname "$0")/.."
 bash tools/deps.sh
 bash tools/build.sh
 mkdir -p results
-./build/troutsweep run studies/quick.json --backend cpu --out results/quick.h5
+run_quick() { ./build/troutsweep run studies/quick.json --backend cpu --out results/quick.h5 2> >(tee results/.quick_stderr >&2); }
+if ! run_quick; then
+  sleep 0.2  # let tee finish
+  # results of an older studies/quick.json (the study changed with the code): keep them aside
+  # under a dated name and start over, instead of failing or overwriting them
+  if grep -q "holds the results of a different study" results/.quick_stderr; then
+    stamp="$(date +%Y%m%d-%H%M%S)"
+    for f in results/quick.h5 results/quick.h5.journal; do
+      [ -e "$f" ] && mv "$f" "results/quick.previous-$stamp${f#results/quick}"
+    done
+    echo "quickstart: results/quick.h5 came from an older studies/quick.json; moved to results/quick.previous-$stamp.h5, starting over" >&2
+    run_quick
+  else
+    exit 1
+  fi
+fi
+rm -f results/.quick_stderr
 ./build/troutsweep status results/quick.h5
 # the study asks for its figures (outputs/plots): results/quick_plots/, drawn at the end of the run

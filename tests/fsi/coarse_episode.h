@@ -1,8 +1,9 @@
 // The small, coarse episode the CPU tests of the coupling share (tests/fsi/episode.cpp,
 // tests/fsi/prescribed_swimmer.cpp): 40 lu per body length (dt = 2.5 ms, 200 steps per
-// tail-beat cycle), a 5 L × 2.5 L domain, the snout 1.5 L from the left wall, and water 10×
-// more viscous than SPEC §1 (tau = 0.512 at this resolution instead of 0.5012), so that the
-// under-resolved boundary layers stay stable.
+// tail-beat cycle at the full step; the episode default halves it), a 5 L × 2.5 L domain, the
+// snout 1.5 L from the left wall, and water 10× more viscous than SPEC §1, which keeps these
+// short coarse runs far from the stability limit (water itself runs stably since the episode's
+// MRT energy-flux rate is fixed, COUPLING.md; studies/quick.json uses it at 40 lu/L).
 #pragma once
 
 #include <omp.h>
