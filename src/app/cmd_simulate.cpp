@@ -135,9 +135,9 @@ int run_simulate(const Options& o) {
       {"outputs", {{"series", true}, {"plots", false}}},
       {"execution", {{"backend", o.backend}, {"batch_size", 1}}}};
   const sweep::Study study = sweep::parse_study(doc, "troutsweep simulate");
-  const std::string src = "troutsweep simulate";
-  const fsi::EpisodeConfig cfg = fsi::parse_episode_config(study.episode, src, "/episode");
-  const body::Model m = fsi::episode_model(study.model, src + ":/model");
+  // errors name the option the setting came from (the command itself is named by main)
+  const fsi::EpisodeConfig cfg = fsi::parse_episode_config(study.episode, "--episode (with the flags)", "");
+  const body::Model m = fsi::episode_model(study.model, "--model");
 
   const std::string out = o.out.empty() ? "results/" + name + ".h5" : o.out;
   if (auto dir = std::filesystem::path(out).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);

@@ -149,6 +149,17 @@ TEST(RunCli, StatusWorksOnAPartialRun) {
   EXPECT_NE(s.text.find("to go (rerun the same command to continue)"), std::string::npos) << s.text;
 }
 
+TEST(SimulateCli, BadEpisodeOrModelSettingNamesTheOptionAndThePointer) {
+  auto r = sh(kBin + " simulate --mode 60-41-220 --resolution 20 --duration 0.01 --backend cpu --episode '{\"smagorinsky\": 0.1}'");
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("troutsweep simulate: error: --episode (with the flags): /smagorinsky: unknown key"),
+            std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("did you mean \"smagorinsky_c\""), std::string::npos) << r.text;
+  r = sh(kBin + " simulate --mode 60-41-220 --resolution 20 --duration 0.01 --backend cpu --model '{\"muscles\": {\"stress_pa\": -1}}'");
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("--model: /muscles/stress_pa: expected a number > 0"), std::string::npos) << r.text;
+}
+
 TEST(RunCli, H5dumpAndH5pyReadTheResultsWithoutTroutsweep) {
   const std::string d = temp_dir("readers");
   ASSERT_EQ(sh(kBin + " run " + write(d + "/c.json", kStudy) + " --out " + d + "/c.h5 -q").rc, 0);
