@@ -56,6 +56,7 @@ std::string encode_header(const StoreHeader& h) {
             {"strategy", h.strategy},
             {"points_total", h.points_total},
             {"created_utc", h.created_utc},
+            {"tool_version", h.tool_version},
             {"metrics", metrics_json(h.metrics)}};
   auto bytes = json::to_cbor(j);
   return std::string(bytes.begin(), bytes.end());
@@ -72,6 +73,7 @@ StoreHeader decode_header(const std::string& payload) {
   h.strategy = j.at("strategy").get<std::string>();
   h.points_total = j.at("points_total").get<std::int64_t>();
   h.created_utc = j.at("created_utc").get<std::string>();
+  h.tool_version = j.value("tool_version", std::string());  // journals of 0.1.0 do not have it
   for (const auto& m : j.at("metrics")) {
     h.metrics.push_back({m.at("name").get<std::string>(), m.at("units").get<std::string>(),
                          m.at("description").get<std::string>()});
@@ -133,6 +135,7 @@ Record decode_record(const std::string& payload) {
 }
 
 ResultsStore ResultsStore::open(const std::string& h5_path, StoreHeader header, bool restart) {
+  if (header.tool_version.empty()) header.tool_version = TROUTSWEEP_VERSION;
   const std::string jpath = journal_path(h5_path);
   if (restart) {
     if (io::Journal::locked_by_other(jpath)) {
@@ -162,6 +165,13 @@ ResultsStore ResultsStore::open(const std::string& h5_path, StoreHeader header, 
                              "\", sha256 " + old.study_sha256.substr(0, 12) + "… vs this study's " +
                              header.study_sha256.substr(0, 12) + "…); pass --restart to discard them and start "
                              "over, or choose another file with --out");
+  }
+  if (old.tool_version != header.tool_version) {
+    throw std::runtime_error(h5_path + " was started by troutsweep " +
+                             (old.tool_version.empty() ? std::string("0.1.0 or older") : old.tool_version) +
+                             "; this is troutsweep " + header.tool_version +
+                             ", which may compute other numbers for the same study, and one results file must not "
+                             "mix them; pass --restart to start over, or resume with that version");
   }
   if (!same_metrics(old.metrics, header.metrics)) {
     throw std::runtime_error(h5_path + " was started with other metric columns than the evaluator '" + header.evaluator +

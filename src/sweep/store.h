@@ -38,6 +38,10 @@ struct StoreHeader {
   std::int64_t points_total = 0;
   std::string created_utc;    // set by open() for a new run; kept from the journal on resume
   std::vector<MetricSpec> metrics;  // evaluator metrics, then "reward"
+  // troutsweep version that started the run (empty: this build's); a run is only resumed by the
+  // same version — another one may compute other numbers for the same study (e.g. the episode
+  // defaults of 0.2.0), and one file must not mix them
+  std::string tool_version;
 };
 
 struct Record {

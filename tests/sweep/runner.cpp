@@ -183,6 +183,34 @@ TEST(Runner, PlainProgressLinesWhenNotATerminal) {
   EXPECT_EQ(text.find('\r'), std::string::npos);
 }
 
+TEST(Store, RunStartedByAnotherVersionIsNotResumed) {
+  const std::string path = temp_file("v.h5");
+  sweep::StoreHeader h;
+  h.study_name = "v";
+  h.study_json = "{}";
+  h.study_sha256 = "abc";
+  h.evaluator = "surrogate";
+  h.strategy = "grid";
+  h.points_total = 3;
+  h.metrics = {{"u_mean_bl_s", "BL/s", "speed"}, {"reward", "1", "reward"}};
+  {
+    sweep::StoreHeader old = h;
+    old.tool_version = "0.0.9";
+    auto s = sweep::ResultsStore::open(path, old, true);
+  }
+  try {
+    auto s = sweep::ResultsStore::open(path, h, false);  // this build's version
+    FAIL() << "a run of troutsweep 0.0.9 was resumed by " << TROUTSWEEP_VERSION;
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("was started by troutsweep 0.0.9; this is troutsweep " TROUTSWEEP_VERSION), std::string::npos) << m;
+    EXPECT_NE(m.find("--restart"), std::string::npos) << m;
+  }
+  // the same version resumes; --restart starts over with this version
+  { auto s = sweep::ResultsStore::open(path, h, true); }
+  { auto s = sweep::ResultsStore::open(path, h, false); }
+}
+
 TEST(Store, RecordsRoundTripBitForBit) {
   sweep::Record r;
   r.point = {42, muscle::parse_mode("60.125-41-220")};
