@@ -125,6 +125,8 @@ run_jobs() {
   export OUT="$out"
   local bin=$PWD/.device/bin par="${GPU_JOBS:-8}" limit="${JOB_TIMEOUT_S:-480}"
   local t0=$SECONDS k=0
+  # per job, kept at launch for the summary: its line, its subcommand, its results file (--out)
+  local -a lines=() commands=() results=()
   { echo "== device"; nvidia-smi --query-gpu=name,memory.total,driver_version --format=csv,noheader 2>&1 || true; } > "$out/jobs.log"
   while IFS= read -r line || [ -n "$line" ]; do
     line="${line%%#*}"
@@ -132,6 +134,11 @@ run_jobs() {
     k=$((k + 1))
     while [ "$(jobs -rp | wc -l)" -ge "$par" ]; do sleep 1; done
     eval "set -- $line"
+    lines[k]="$line"
+    commands[k]="$1"
+    results[k]=""
+    local prev=""
+    for arg in "$@"; do [ "$prev" = "--out" ] && results[k]="$arg"; prev="$arg"; done
     ( s0=$SECONDS; OMP_NUM_THREADS="${JOB_THREADS:-2}" timeout "$limit" "$bin/troutsweep" "$@" > "$out/jobs/$k.log" 2>&1
       echo "exit $? after $((SECONDS - s0)) s" >> "$out/jobs/$k.log" ) &
     echo "job $k started at $((SECONDS - t0)) s: troutsweep $line" >> "$out/jobs.log"
@@ -140,13 +147,10 @@ run_jobs() {
   echo "all $k jobs done after $((SECONDS - t0)) s" >> "$out/jobs.log"
   for i in $(seq 1 "$k"); do
     {
-      echo; echo "==== job $i: $(sed -n "${i}p" <(grep -v -E '^[[:space:]]*(#|$)' "$file"))"
+      echo; echo "==== job $i: ${lines[i]}"
       grep -v -E '^\[|ETA|^ *[0-9.]+ s / ' "$out/jobs/$i.log" | tail -45
-      local res
-      res="$(grep -v -E '^[[:space:]]*(#|$)' "$file" | sed -n "${i}p" | grep -o -E -- '--out [^ ]+' | head -1 | cut -d' ' -f2)"
-      res="$(eval echo "$res")"
-      if grep -v -E '^[[:space:]]*(#|$)' "$file" | sed -n "${i}p" | grep -q -E '^ *run ' && [ -f "$res" ]; then
-        "$bin/troutsweep" status "$res" --points 2>&1 | head -40
+      if [ "${commands[i]}" = run ] && [ -n "${results[i]}" ] && [ -f "${results[i]}" ]; then
+        "$bin/troutsweep" status "${results[i]}" --points 2>&1 | head -40
       fi
     } >> "$out/jobs.log"
   done
