@@ -33,4 +33,13 @@ inline fsi::EpisodeConfig coarse(double duration_s) {
   return c;
 }
 
+// the same small domain at the episode's default resolution (100 lu/L) and fluid (water): where
+// the fish must actually swim (at 40 lu/L its tail excursion is no wider than the IB kernel)
+inline fsi::EpisodeConfig at_default_resolution(fsi::EpisodeConfig c) {
+  const fsi::EpisodeConfig defaults;
+  c.resolution_lu = defaults.resolution_lu;
+  c.viscosity_m2_s = defaults.viscosity_m2_s;
+  return c;
+}
+
 }  // namespace fsi_test

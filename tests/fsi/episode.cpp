@@ -153,9 +153,7 @@ TEST(Episode, ExcitationMovesItForwardAndMirrorMirrorsTheCourse) {
   // At the default resolution (100 lu/L, in the small test domain, water): at 40 lu/L the tail's
   // excursion is no wider than the IB kernel and the muscle-driven fish does not advance
   // (COUPLING.md).
-  auto c = coarse(1.5);
-  c.resolution_lu = 100;
-  c.viscosity_m2_s = 1.0e-6;
+  const auto c = fsi_test::at_default_resolution(coarse(1.5));
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(trout(c));
   bodies.push_back(trout(c));

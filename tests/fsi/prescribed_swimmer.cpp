@@ -179,10 +179,7 @@ TEST(PrescribedSwimmer, FreeFishAdvancesAtTheDefaultResolution) {
   // a large fraction of the wave speed f·λ = 0.2 m/s at steady state (Carling, Williams & Bowtell
   // 1998, J. Exp. Biol. 201, 3143: 0.77 of it, 2D anguilliform); this heavy 2D fish (mass ratio
   // 19) is still far from steady after 2 s, so the test asks for the direction and > 3 mm.
-  auto c = coarse(2.0);
-  c.resolution_lu = 100;
-  c.viscosity_m2_s = 1.0e-6;
-  c.time_step_scale = fsi::EpisodeConfig{}.time_step_scale;
+  const auto c = fsi_test::at_default_resolution(coarse(2.0));
   const FreeRun f = run_free(c);
   std::printf("free prescribed fish, 100 lu/L, 2 s: COM moved %+.3f mm along x (forward is -x), u_cruise %.4f BL/s, %s\n",
               f.dx_m * 1e3, f.result.metrics[static_cast<std::size_t>(fsi::metric_index("u_cruise_bl_s"))],

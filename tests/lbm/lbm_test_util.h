@@ -29,6 +29,22 @@ inline void set_edges(DomainConfig& d, EdgeKind left, EdgeKind right, EdgeKind b
   d.edges[edge_top].kind = top;
 }
 
+// u_x of the nodes of column x of a domain's fields, bottom to top
+inline std::vector<double> column_ux(const Fields& f, int x) {
+  std::vector<double> u(f.ny);
+  for (int y = 0; y < f.ny; ++y) u[y] = f.ux[static_cast<std::size_t>(y) * f.nx + x];
+  return u;
+}
+
+// Plane Poiseuille profile at the node centres of a column of ny nodes between half-way
+// bounce-back walls (at y = -1/2 and ny - 1/2), body force density g, viscosity nu, density rho:
+// u(y) = g / (2 rho nu) (y + 1/2)(ny - 1/2 - y) (tests/lbm/poiseuille_test.cpp gives the source)
+inline std::vector<double> poiseuille_profile(int ny, double g, double nu, double rho = 1.0) {
+  std::vector<double> u(ny);
+  for (int y = 0; y < ny; ++y) u[y] = g / (2.0 * rho * nu) * (y + 0.5) * (ny - 0.5 - y);
+  return u;
+}
+
 // relative L2 norm sqrt(sum (a - b)^2 / sum b^2)
 inline double rel_l2(const std::vector<double>& a, const std::vector<double>& b) {
   double num = 0.0, den = 0.0;

@@ -27,19 +27,6 @@ using namespace lbm::test;
 
 constexpr double kUmax8 = 0.04;  // centre-line velocity at H = 8 [lu/ts]; scaled as 8/H
 
-// analytic profile at the node centres of a column of density rho
-std::vector<double> analytic(int ny, double g, double nu, double rho = 1.0) {
-  std::vector<double> u(ny);
-  for (int y = 0; y < ny; ++y) u[y] = g / (2.0 * rho * nu) * (y + 0.5) * (ny - 0.5 - y);
-  return u;
-}
-
-std::vector<double> column_ux(const Fields& f, int x) {
-  std::vector<double> u(f.ny);
-  for (int y = 0; y < f.ny; ++y) u[y] = f.ux[static_cast<std::size_t>(y) * f.nx + x];
-  return u;
-}
-
 struct Case {
   Collision collision;
   double tau;
@@ -59,7 +46,7 @@ double body_force_error(const Case& c, int h) {
   CpuLattice lat(BatchConfig{{d}});
   // the slowest transient decays as exp(-nu (pi/H)^2 t): 3 H^2/nu steps leave 1e-13 of it
   lat.step(static_cast<int>(3.0 * h * h / nu));
-  return rel_l2(column_ux(lat.macroscopic(0), 1), analytic(h, g, nu));
+  return rel_l2(column_ux(lat.macroscopic(0), 1), poiseuille_profile(h, g, nu));
 }
 
 // relative L2 error of the steady pressure-driven channel of height H, H nodes long, at mid-length
@@ -81,7 +68,7 @@ double pressure_error(const Case& c, int h) {
   lat.step(static_cast<int>(5.0 * h * h / nu));
   const int xm = nx / 2;
   const double rho_x = rho_in + (rho_out - rho_in) * xm / (nx - 1.0);
-  return rel_l2(column_ux(lat.macroscopic(0), xm), analytic(h, g, nu, rho_x));
+  return rel_l2(column_ux(lat.macroscopic(0), xm), poiseuille_profile(h, g, nu, rho_x));
 }
 
 template <class F>

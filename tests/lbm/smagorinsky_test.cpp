@@ -62,20 +62,18 @@ TEST(Smagorinsky, ChannelFollowsTheEddyViscosityProfile) {
   // semi-analytic profile: u(y) = int_{-1/2}^{y} |u'(eta(s))| ds on the lower half (symmetric)
   const double centre = 0.5 * (h - 1), c2 = c * c;
   auto slope = [&](double s) { return (std::sqrt(nu0 * nu0 + 4.0 * c2 * g * std::fabs(s - centre)) - nu0) / (2.0 * c2); };
-  std::vector<double> ref(h), laminar(h);
+  std::vector<double> ref(h);
+  const std::vector<double> laminar = poiseuille_profile(h, g, nu0);
   for (int y = 0; y < h; ++y) {
     const double top = y <= centre ? y : h - 1 - y;  // distance-wise mirror
     const int n = 4000;
     double u = 0.0;
     for (int k = 0; k < n; ++k) u += slope(-0.5 + (k + 0.5) * (top + 0.5) / n) * (top + 0.5) / n;  // midpoint rule
     ref[y] = u;
-    laminar[y] = g / (2.0 * nu0) * (y + 0.5) * (h - 0.5 - y);
   }
   CpuLattice lat(BatchConfig{{d}});
   lat.step(static_cast<int>(4.0 * h * h / nu0));
-  const Fields f = lat.macroscopic(0);
-  std::vector<double> u(h);
-  for (int y = 0; y < h; ++y) u[y] = f.ux[static_cast<std::size_t>(y) * f.nx + 1];
+  const std::vector<double> u = column_ux(lat.macroscopic(0), 1);
   const double err = rel_l2(u, ref), dev = rel_l2(laminar, ref);
   std::printf("H %d, tau0 %.2f, C %.2f: u_centre %.5f (semi-analytic %.5f, laminar %.5f); L2 error %.3e, "
               "laminar differs by %.3e\n",
@@ -97,14 +95,9 @@ TEST(MrtGhostModes, TiedEnergyFluxRateNearOneHalfLeavesThemUndamped) {
     d.force_x = 1.0e-5f;
     d.mrt.s_q = s_q;
     const double nu = d.viscosity_lu();
-    std::vector<double> ref(h);
-    for (int y = 0; y < h; ++y) ref[y] = 1.0e-5 / (2.0 * nu) * (y + 0.5) * (h - 0.5 - y);
     CpuLattice lat(BatchConfig{{d}});
     lat.step(static_cast<int>(4.0 * h * h / nu));
-    const Fields f = lat.macroscopic(0);
-    std::vector<double> u(h);
-    for (int y = 0; y < h; ++y) u[y] = f.ux[static_cast<std::size_t>(y) * f.nx + 1];
-    return rel_l2(u, ref);
+    return rel_l2(column_ux(lat.macroscopic(0), 1), poiseuille_profile(h, 1.0e-5, nu));
   };
   const double tied = error(-1.0f), fixed = error(1.9f);
   std::printf("tau 0.51 channel, L2 error vs the parabola: s_q tied (%.4f) %.3e, s_q 1.9 %.3e\n",
