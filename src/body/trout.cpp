@@ -6,6 +6,7 @@
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 
 namespace body {
 
@@ -493,6 +494,57 @@ std::vector<double> Trout::state_vector() const {
   s.push_back(impl_->t);
   s.push_back(impl_->heading);
   return s;
+}
+
+Trout::Snapshot Trout::save() const {
+  Snapshot s;
+  for (int k = 0; k < kLinks; ++k) {
+    dBodyID b = impl_->bodies[static_cast<std::size_t>(k)];
+    auto& a = s.links[static_cast<std::size_t>(k)];
+    const dReal* p = dBodyGetPosition(b);
+    const dReal* q = dBodyGetQuaternion(b);
+    const dReal* v = dBodyGetLinearVel(b);
+    const dReal* w = dBodyGetAngularVel(b);
+    for (int i = 0; i < 3; ++i) {
+      a[static_cast<std::size_t>(i)] = p[i];
+      a[static_cast<std::size_t>(7 + i)] = v[i];
+      a[static_cast<std::size_t>(10 + i)] = w[i];
+    }
+    for (int i = 0; i < 4; ++i) a[static_cast<std::size_t>(3 + i)] = q[i];
+  }
+  s.muscles = impl_->muscles;
+  s.t = impl_->t;
+  s.heading = impl_->heading;
+  return s;
+}
+
+void Trout::set_extra_inertia(const std::array<double, kLinks>& dm, const std::array<double, kLinks>& di) {
+  for (int k = 0; k < kLinks; ++k) {
+    const auto& li = impl_->anat.links[static_cast<std::size_t>(k)];
+    const double m = li.mass_kg + dm[static_cast<std::size_t>(k)];
+    const double i = li.inertia_kg_m2 + di[static_cast<std::size_t>(k)];
+    if (!(m > 0.0) || !(i > 0.0) || !std::isfinite(m + i))
+      throw std::invalid_argument("Trout::set_extra_inertia: link " + std::to_string(k) +
+                                  " would get a mass or inertia <= 0 or not finite");
+    dMass mm;
+    dMassSetParameters(&mm, m, 0, 0, 0, i, i, i, 0, 0, 0);
+    dBodySetMass(impl_->bodies[static_cast<std::size_t>(k)], &mm);
+  }
+}
+
+void Trout::restore(const Snapshot& s) {
+  for (int k = 0; k < kLinks; ++k) {
+    dBodyID b = impl_->bodies[static_cast<std::size_t>(k)];
+    const auto& a = s.links[static_cast<std::size_t>(k)];
+    dBodySetPosition(b, a[0], a[1], a[2]);
+    dQuaternion q = {a[3], a[4], a[5], a[6]};
+    dBodySetQuaternion(b, q);
+    dBodySetLinearVel(b, a[7], a[8], a[9]);
+    dBodySetAngularVel(b, a[10], a[11], a[12]);
+  }
+  impl_->muscles = s.muscles;
+  impl_->t = s.t;
+  impl_->heading = s.heading;
 }
 
 void add_point_force(LinkLoads& loads, const Trout& trout, double s_m, Vec2 point_m, Vec2 force_n) {

@@ -140,6 +140,28 @@ class Trout {
   // checkpoints and equality checks
   std::vector<double> state_vector() const;
 
+  // A copy of the whole dynamic state, to step again from the same state (the sub-iterations of
+  // the strongly coupled scheme, docs/COUPLING.md): restore(save()) then step() gives bitwise
+  // the same state as the first step() from it. The joint program and the model are not part
+  // of it. Example:
+  //   body::Trout::Snapshot s = fish.save();
+  //   fish.step(dt, u, guess);  fish.restore(s);  fish.step(dt, u, better);
+  struct Snapshot {
+    std::array<std::array<double, 13>, kLinks> links{};  // position 3, quaternion 4, velocity 3, angular velocity 3
+    std::array<MuscleState, muscle::kActuators> muscles{};
+    double t = 0.0, heading = 0.0;
+  };
+  Snapshot save() const;
+  void restore(const Snapshot& s);
+
+  // Extra inertia integrated with each link: ODE steps link k with mass m_k + extra_mass_kg[k]
+  // and moment of inertia I_k + extra_inertia_kg_m2[k] (> 0 in all). The strongly coupled scheme
+  // gives the links the fluid's added mass this way and takes the same inertia back out of the
+  // loads, so that its sub-iterations converge fast (docs/COUPLING.md); the body's own mass, its
+  // momentum and energy queries are unchanged. Zeros restore the body's own inertia.
+  void set_extra_inertia(const std::array<double, kLinks>& extra_mass_kg,
+                         const std::array<double, kLinks>& extra_inertia_kg_m2);
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -11,6 +11,8 @@
 //   (3) the force and torque on each marker group are summed on the device and downloaded once
 //       (B × groups × 3 numbers);
 //   (4) one fused LBM step of every domain collides with body force + box force (Guo forcing).
+// force() does (2)–(3) and may be repeated for new markers before advance() does (4); step() is
+// the two.
 // Every `divergence_interval` steps the domains are checked for NaN or |u| > u_diverge; a
 // diverged domain is frozen with status diverged and a message; the others go on.
 //
@@ -91,8 +93,15 @@ class FluidBatch {
   virtual void set_torque_point(int b, int g, float cx, float cy) = 0;
   virtual void set_body_force(int b, float fx, float fy) = 0;
 
-  // IB forcing and one fused LBM step of every domain
+  // IB forcing and one fused LBM step of every domain: force() then advance()
   virtual void step() = 0;
+  // the IB forcing alone, for the markers set now: fills group_forces() and the force boxes but
+  // does not move the fluid. It may be called again after new set_markers() before advance()
+  // (the sub-iterations of a strongly coupled step): every call of one step starts from the same
+  // fluid state and the same warm-start marker forces, so its result depends on the markers only
+  virtual void force() = 0;
+  // the LBM step with the force of the last force() (calls force() first if none ran)
+  virtual void advance() = 0;
   // force and torque of the fluid on each group during the last step: B × G × 3 (Fx, Fy, Tz),
   // lattice units (force per unit depth of 1 lu)
   virtual const std::vector<double>& group_forces() const = 0;

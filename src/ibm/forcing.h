@@ -100,6 +100,11 @@ class Forcing {
   std::vector<double> group_forces();
   // marker forces F (on the fluid), host arrays of B*M
   void marker_forces(std::vector<float>& Fx, std::vector<float>& Fy);
+  // keep the marker forces that the next solve() warm-starts from, and put them back: solving
+  // again for other marker velocities within one fluid step (the strongly coupled scheme) then
+  // starts from the same forces, so that the result is a function of the markers alone
+  void keep_start();
+  void restore_start();
 
  private:
   void upload_rects();
@@ -117,7 +122,7 @@ class Forcing {
   float* fx_ext_ = nullptr;
   float* fy_ext_ = nullptr;
   // device
-  ts::Buffer<float, Exec> x_, y_, u_, v_, ds_, Fx_, Fy_, dFx_, dFy_, rho_m_;
+  ts::Buffer<float, Exec> x_, y_, u_, v_, ds_, Fx_, Fy_, dFx_, dFy_, rho_m_, Fx0_, Fy0_;
   ts::Buffer<int, Exec> group_, count_;
   ts::Buffer<int, Exec> ox_, oy_, w_, h_;
   ts::Buffer<float, Exec> rho_, ux_, uy_, fx_, fy_;

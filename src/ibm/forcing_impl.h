@@ -216,6 +216,24 @@ std::vector<double> Forcing<Exec>::group_forces() {
 }
 
 template <class Exec>
+void Forcing<Exec>::keep_start() {
+  if (Fx0_.size() != Fx_.size()) {
+    Fx0_.resize(Fx_.size());
+    Fy0_.resize(Fy_.size());
+  }
+  if (Fx_.size() == 0) return;
+  Exec::copy(Fx0_.data(), Fx_.data(), Fx_.bytes());
+  Exec::copy(Fy0_.data(), Fy_.data(), Fy_.bytes());
+}
+
+template <class Exec>
+void Forcing<Exec>::restore_start() {
+  if (Fx0_.size() != Fx_.size() || Fx_.size() == 0) return;
+  Exec::copy(Fx_.data(), Fx0_.data(), Fx_.bytes());
+  Exec::copy(Fy_.data(), Fy0_.data(), Fy_.bytes());
+}
+
+template <class Exec>
 void Forcing<Exec>::marker_forces(std::vector<float>& Fx, std::vector<float>& Fy) {
   const std::size_t nm = static_cast<std::size_t>(B_) * M_;
   Fx.resize(nm);

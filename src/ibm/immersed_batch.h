@@ -60,6 +60,18 @@ class ImmersedBatch final : public FluidBatch {
   void set_body_force(int b, float fx, float fy) override { lat_.set_body_force(b, fx, fy); }
 
   void step() override {
+    force();
+    advance();
+  }
+
+  void force() override {
+    // the first force() of a step keeps the warm-start forces, a repeated one starts from them
+    // again: every call of one step is then the same function of the markers
+    if (forced_)
+      ib_.restore_start();
+    else
+      ib_.keep_start();
+    forced_ = true;
     const std::int64_t area = ib_.max_area();
     if (area > 0) {
       Exec::for_each(static_cast<ts::index_t>(lat_.batch_size()) * area, BoxMoments{lat_.view(), ib_.box(), area});
@@ -68,6 +80,11 @@ class ImmersedBatch final : public FluidBatch {
     } else {
       std::fill(forces_.begin(), forces_.end(), 0.0);
     }
+  }
+
+  void advance() override {
+    if (!forced_) force();
+    forced_ = false;
     lat_.step(1);
     if (opt_.divergence_interval > 0 && lat_.time_step() % opt_.divergence_interval == 0) check_divergence();
   }
@@ -119,6 +136,7 @@ class ImmersedBatch final : public FluidBatch {
   FluidOptions opt_;
   std::vector<DomainStatus> status_;
   std::vector<double> forces_;
+  bool forced_ = false;  // force() has run since the last advance()
 };
 
 }  // namespace ibm

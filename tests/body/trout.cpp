@@ -332,6 +332,53 @@ TEST(Trout, BatchStepsInParallelLikeSerially) {
   EXPECT_NE(par[0]->state_vector(), par[1]->state_vector());
 }
 
+// The strongly coupled scheme steps a body several times from one saved state: a restored
+// snapshot must step like the state it was taken from, muscles and prescribed joints too. Not
+// bitwise: ODE renormalises a quaternion that is set, which may move its last bit.
+TEST(Trout, RestoredSnapshotStepsLikeTheOriginal) {
+  for (bool prescribed : {false, true}) {
+    body::Trout a(body::Model{}, body::InitialPose{{0.0, 0.0}, kPi, {}});
+    if (prescribed)
+      a.set_joint_program([](double t, std::array<double, body::kJoints>& q) {
+        for (int j = 0; j < body::kJoints; ++j) q[j] = 0.05 * std::sin(2.0 * kPi * (2.0 * t - 0.1 * j));
+      });
+    const muscle::ActivationParams mode = muscle::parse_mode("60-41-220");
+    body::Excitation u{};
+    body::LinkLoads loads{}, wrong{};
+    double worst = 0.0;
+    for (int step = 0; step < 60; ++step) {
+      mode.excitations(step, u.data());
+      loads.force_n[5] = {1e-4, -2e-4 * std::cos(0.1 * step)};
+      loads.torque_nm[9] = 1e-6 * std::sin(0.2 * step);
+      wrong.force_n[2] = {3e-3, 1e-3};
+      wrong.torque_nm[10] = -4e-5;
+      const body::Trout::Snapshot s = a.save();
+      a.step(1e-3, u, loads);
+      const std::vector<double> first = a.state_vector();
+      a.restore(s);
+      a.step(1e-3, u, loads);
+      const std::vector<double> restored = a.state_vector();
+      const double w_restored = a.work_active_j();
+      a.restore(s);
+      a.step(1e-3, u, wrong);  // a guess of the loads, then the same loads again from the same state
+      ASSERT_NE(a.state_vector(), restored);
+      a.restore(s);
+      a.step(1e-3, u, loads);
+      // no hidden state: what the guess did is gone, bitwise
+      ASSERT_EQ(a.state_vector(), restored) << "step " << step << (prescribed ? " (prescribed)" : "");
+      ASSERT_EQ(a.work_active_j(), w_restored);
+      // and the restored state is the saved one up to the quaternion's renormalisation
+      for (std::size_t i = 0; i < first.size(); ++i) {
+        worst = std::max(worst, std::abs(restored[i] - first[i]) / (1.0 + std::abs(first[i])));
+        ASSERT_NEAR(restored[i], first[i], 1e-10 * (1.0 + std::abs(first[i])))
+            << "component " << i << ", step " << step << (prescribed ? " (prescribed)" : "");
+      }
+    }
+    std::printf("%s: largest relative difference of a restored step %.2e\n", prescribed ? "prescribed" : "muscles", worst);
+    EXPECT_GT(std::abs(a.joint_angles_rad()[8]), 1e-4);  // the body did move
+  }
+}
+
 TEST(Trout, JointDampingDecaysAtKelvinVoigtRate) {
   // without tissue springs C = τ K, so every mode decays as exp(−σ t) with σ = τ ω² / 2 and
   // oscillates at ω_d = ω sqrt(1 − ζ²), ζ = τ ω / 2 (proportionally damped linear system)

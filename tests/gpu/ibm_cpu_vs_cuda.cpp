@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "ibm/fluid_batch.h"
+#include "../ibm/repeat_force.h"
 
 namespace {
 
@@ -111,6 +112,18 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
               worst_force, worst_field);
   EXPECT_LE(worst_force, 1e-5);
   EXPECT_LE(worst_field, 1e-5);
+}
+
+// force() repeated within one step on the device (the implicit coupling's sub-iterations,
+// tests/ibm/repeat_force.h): the same answer for the same markers up to the atomics' order
+TEST(IbmGpu, RepeatedForceDependsOnTheMarkersOnly) {
+  if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
+  const ibm_test::RepeatForceResult r = ibm_test::repeat_force(ibm::Backend::cuda);
+  std::printf("[ibm cuda] repeat: same markers %.3g, other markers %.3g, fields %.3g\n", r.same_markers, r.other_markers,
+              r.fields);
+  EXPECT_LE(r.same_markers, 1e-5);
+  EXPECT_GT(r.other_markers, 0.1);
+  EXPECT_LE(r.fields, 1e-5);
 }
 
 }  // namespace

@@ -2,9 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "ibm/fluid_batch.h"
+#include "repeat_force.h"
 
 namespace {
 
@@ -115,6 +117,16 @@ TEST(IbmFluid, DivergedDomainIsFrozenOthersContinue) {
   // frozen: not advanced after the check (u stays at about 20 * 0.02 lu/ts)
   const lbm::Fields f = fluid->fields(1, lbm::Window{0, 0, 1, 1});
   EXPECT_NEAR(f.ux[0], 0.41f, 0.02f);
+}
+
+// the sub-iterations of the implicit coupling repeat force() within one step (repeat_force.h):
+// on the CPU the repeat is bitwise the first answer and advance() bitwise step()
+TEST(IbmFluid, RepeatedForceDependsOnTheMarkersOnly) {
+  const ibm_test::RepeatForceResult r = ibm_test::repeat_force(ibm::Backend::cpu);
+  std::printf("repeat: same markers %.3g, other markers %.3g, fields %.3g\n", r.same_markers, r.other_markers, r.fields);
+  EXPECT_EQ(r.same_markers, 0.0);
+  EXPECT_GT(r.other_markers, 0.1);
+  EXPECT_EQ(r.fields, 0.0);
 }
 
 }  // namespace
