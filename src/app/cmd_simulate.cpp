@@ -162,8 +162,12 @@ int run_simulate(const Options& o) {
             << cfg.ny() << " nodes, dt = " << batch.units().dt_s * 1e3 << " ms, " << cfg.steps(m.length_m)
             << " steps, f0 = " << (m.f0_n > 0 ? fmt_g(m.f0_n) + " N" : fmt_g(m.muscle_stress_pa) + " Pa x muscle area") << ", backend " << backend << " ("
             << hardware << ")\n";
-  std::fprintf(stderr, "  fluid depth %.3g mm (body/fluid mass ratio %.3g), load relaxation %.3g%s\n", batch.units().depth_m * 1e3,
-               batch.body_fluid_mass_ratio(0), batch.load_relaxation(0), cfg.load_relaxation ? "" : " (auto)");
+  if (cfg.coupling == fsi::Coupling::implicit)
+    std::fprintf(stderr, "  fluid depth %.3g mm (body/fluid mass ratio %.3g), implicit coupling (at most %d sub-iterations, tolerance %.3g)\n",
+                 batch.units().depth_m * 1e3, batch.body_fluid_mass_ratio(0), cfg.coupling_iterations, cfg.coupling_tolerance);
+  else
+    std::fprintf(stderr, "  fluid depth %.3g mm (body/fluid mass ratio %.3g), load relaxation %.3g%s\n", batch.units().depth_m * 1e3,
+                 batch.body_fluid_mass_ratio(0), batch.load_relaxation(0), cfg.load_relaxation ? "" : " (auto)");
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;
@@ -254,6 +258,8 @@ const app::Registrar reg{
           "  troutsweep simulate --mode 60-41-220 --resolution 40 --duration 2 --backend cpu\n"
           "  troutsweep simulate --t-act 60 --t-deact 41 --cdt-tbc 0.44 --snapshots 20 --out out/run.h5\n"
           "  troutsweep simulate --prescribed --resolution 60 --duration 4   # carangiform travelling wave\n"
+          "  troutsweep simulate --mode 60-41-220 --episode '{\"body_fluid_mass_ratio\": 1, \"coupling\": \"implicit\"}' \\\n"
+          "      --model '{\"muscles\": {\"stress_pa\": 3000}}'      # neutrally buoyant, strongly coupled\n"
           "  troutsweep plot out/run.h5\n"
           "Exit status: 0 ok, 3 the episode ended as diverged, hit_wall or invalid, 1 error.");
       sub.add_option("--mode", o->mode, "activation pattern T_ACT-T_DEACT-CDT in ts (1 ts = 1 ms), e.g. 60-41-220");

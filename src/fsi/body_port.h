@@ -40,6 +40,7 @@ class BodyPort {
   virtual std::vector<double> link_edges_m() const = 0;   // links + 1 arclengths, 0 .. L
   virtual double half_width_m(double s_m) const = 0;       // of the straight body
   virtual double link_mass_kg(int i) const = 0;            // mass of link i [kg]
+  virtual double link_inertia_kg_m2(int) const { return 0.0; }  // about its centre of mass [kg m²]
 
   virtual void outline_point(double s_m, double side, double& x_m, double& y_m, double& u_m_s,
                              double& v_m_s) const = 0;
@@ -61,6 +62,18 @@ class BodyPort {
 
   // advance by dt_s with the muscle excitation (muscles() values) and the fluid loads
   virtual void step(double dt_s, const double* excitation, const LinkLoadsSI& loads) = 0;
+
+  // one saved copy of the dynamic state, for the sub-iterations of the strongly coupled scheme
+  // (EpisodeConfig::coupling = implicit): step() after restore_state() must give what the first
+  // step() from the saved state gave for the same loads
+  virtual bool supports_state() const { return false; }
+  virtual void save_state() {}
+  virtual void restore_state() {}
+  // extra mass [kg] and moment of inertia [kg m²] integrated with each link (links() values each;
+  // the body's own mass and queries unchanged); false if the body cannot
+  virtual bool set_extra_inertia(const std::vector<double>& /*mass_kg*/, const std::vector<double>& /*inertia_kg_m2*/) {
+    return false;
+  }
 };
 
 }  // namespace fsi

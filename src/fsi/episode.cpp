@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "fsi/coupling_qn.h"
 #include "fsi/load_relaxation.h"
 #include "fsi/metrics_dke.h"
 #include "fsi/metrics_wave.h"
@@ -53,7 +54,9 @@ const std::vector<sweep::MetricSpec>& episode_metrics() {
       {"activation_span_l", "L", "arclength range of the excited myomeres"},
       {"body_fluid_mass_ratio", "1", "body mass / mass of the fluid in its planform area × depth"},
       {"fluid_depth_m", "m", "depth of the 2D fluid slab (episode fluid_depth_m, or from body_fluid_mass_ratio)"},
-      {"load_relaxation", "1", "weight of the new fluid loads in the load relaxation (episode load_relaxation, or auto)"},
+      {"load_relaxation", "1", "weight of the new fluid loads in the load relaxation (episode load_relaxation, or auto); 1 for the implicit coupling, whose loads are not relaxed"},
+      {"coupling_iterations_mean", "1", "fluid answers (IB forcings) per time step: 1 for the explicit coupling, the sub-iterations of the implicit one"},
+      {"coupling_unconverged_steps", "1", "implicit coupling: steps whose sub-iterations stopped at coupling_iterations without converging"},
       {"simulated_s", "s", "simulated time of the episode"},
       {"wall_time_s", "s", "wall-clock time of the batch that ran the episode"},
   };
@@ -94,6 +97,24 @@ struct EpisodeBatch::Episode {
   LinkLoadsSI fluid_loads;  // of the fluid in the last step
   std::vector<double> excitation;
   double ib_fx_n = 0.0, ib_fy_n = 0.0;
+
+  // the strongly coupled scheme (EpisodeConfig::coupling = implicit)
+  std::unique_ptr<LoadCoupler> qn;
+  std::unique_ptr<InternalFluidCorrection> corr_saved;
+  std::vector<double> qx, qh, qnext;  // loads as one vector: Fx of the links, Fy, Tz
+  // the added inertia the body integrates with its links (measured, measure_added_inertia) and
+  // the links' velocities at t_n, from which the sub-iterations take the accelerations
+  std::vector<double> add_m, add_i, v0x, v0y, w0;
+  LinkLoadsSI body_in;  // what the body integrates with its added inertia: the loads + A a
+  bool converged = false;
+  double answer_max = 0.0;            // the largest scaled ‖F‖ so far
+  long coupling_evals = 0;            // fluid answers over the episode
+  long unconverged = 0;               // steps whose sub-iterations stopped at coupling_iterations
+  // a failed check of the body state in a sub-iteration (the episode ends if the last one fails)
+  bool check_failed = false;
+  bool markers_set = false;           // the last place_markers() gave the fluid new markers
+  sweep::Status check_status = sweep::Status::ok;
+  std::string check_message;
 
   bool active = true;
   sweep::Status status = sweep::Status::ok;
@@ -183,6 +204,21 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
                                          .weight;
     e.corr = std::make_unique<InternalFluidCorrection>(std::move(props));
     const int nl = e.body->links();
+    if (cfg_.coupling == Coupling::implicit) {
+      if (!e.body->supports_state())
+        throw std::invalid_argument("EpisodeBatch: coupling \"implicit\" needs a body that can save and restore its state");
+      // torques over L/10 compare with forces
+      std::vector<double> scale(static_cast<std::size_t>(3 * nl), 1.0);
+      for (int i = 0; i < nl; ++i) scale[static_cast<std::size_t>(2 * nl + i)] = 0.1 * body_length_m_;
+      // with the added inertia in the body the plain fixed point already gains ~10× per
+      // sub-iteration (COUPLING.md); half of it where the columns know nothing yet
+      e.qn = std::make_unique<LoadCoupler>(3 * nl, std::move(scale), CouplerOptions{0.5, cfg_.coupling_reuse_steps});
+      e.omega = 1.0;  // the loads are not relaxed
+      e.corr_saved = std::make_unique<InternalFluidCorrection>(*e.corr);
+      e.qx.assign(static_cast<std::size_t>(3 * nl), 0.0);
+      e.qh = e.qnext = e.qx;
+      for (auto* v : {&e.body_in.fx_n, &e.body_in.fy_n, &e.body_in.tz_nm}) v->assign(static_cast<std::size_t>(nl), 0.0);
+    }
     e.loads.fx_n.assign(static_cast<std::size_t>(nl), 0.0);
     e.loads.fy_n.assign(static_cast<std::size_t>(nl), 0.0);
     e.loads.tz_nm.assign(static_cast<std::size_t>(nl), 0.0);
@@ -258,6 +294,80 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
     e.mv.resize(static_cast<std::size_t>(n));
     sample_metrics(e, b, 0.0);
   }
+  if (cfg_.coupling == Coupling::implicit) measure_added_inertia();
+}
+
+// The fluid's answer to the motion of each link within one step, measured once on the straight
+// body in the fluid at rest: the force() of the markers of link i moving at δ (x or y) or
+// rotating at δω about its centre of mass, the others still. Its diagonal, the added mass
+// A_i = −ΔF_i Δt / ΔV and inertia J_i = −ΔT_i Δt / Δω, less the inner fluid that the coupling
+// adds back (m_f,i, and I_f,i about the centre of mass), is integrated with the link by the body
+// (BodyPort::set_extra_inertia) and taken out of the loads again (step_implicit): the local
+// added mass, which makes the sub-iterations' map steep, then cancels to first order.
+void EpisodeBatch::measure_added_inertia() {
+  const int B = size();
+  const double dx = units_.dx_m();
+  constexpr double kProbe = 1e-3;  // lu/ts, and rad/ts
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    const int nl = e.body->links();
+    e.add_m.assign(static_cast<std::size_t>(nl), 0.0);
+    e.add_i.assign(static_cast<std::size_t>(nl), 0.0);
+    e.v0x.assign(static_cast<std::size_t>(nl), 0.0);
+    e.v0y = e.w0 = e.v0x;
+    place_markers(e, b, false);  // positions and torque points; the body is at rest
+    *e.corr = *e.corr_saved;     // the probes are not a step
+  }
+  const int G = fluid_->groups();
+  for (int i = 0; i < G; ++i)
+    for (int d = 0; d < 3; ++d) {
+      for (int b = 0; b < B; ++b) {
+        Episode& e = eps_[static_cast<std::size_t>(b)];
+        if (i >= e.body->links()) continue;
+        const LinkState l = e.body->link(i);
+        for (std::size_t m = 0; m < e.layout.markers.size(); ++m) {
+          const bool on = e.layout.markers[m].group == i;
+          const double rx = e.mx[m] - l.x_m / dx, ry = e.my[m] - l.y_m / dx;
+          e.mu[m] = !on ? 0.0f : d == 0 ? static_cast<float>(kProbe) : d == 1 ? 0.0f : static_cast<float>(-kProbe * ry);
+          e.mv[m] = !on ? 0.0f : d == 0 ? 0.0f : d == 1 ? static_cast<float>(kProbe) : static_cast<float>(kProbe * rx);
+        }
+        fluid_->set_markers(b, e.mx.data(), e.my.data(), e.mu.data(), e.mv.data());
+      }
+      fluid_->force();
+      const std::vector<double>& gf = fluid_->group_forces();
+      for (int b = 0; b < B; ++b) {
+        Episode& e = eps_[static_cast<std::size_t>(b)];
+        if (i >= e.body->links()) continue;
+        const double* f = &gf[(static_cast<std::size_t>(b) * G + static_cast<std::size_t>(i)) * 3];
+        const double dt = units_.dt_s;
+        if (d < 2)  // the mean of x and y: the direct forcing holds both velocity components alike
+          e.add_m[static_cast<std::size_t>(i)] += -0.5 * units_.force_to_si(f[d]) * dt / (kProbe * dx / dt);
+        else
+          e.add_i[static_cast<std::size_t>(i)] = -units_.torque_to_si(f[2]) * dt / (kProbe / dt);
+      }
+    }
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    const int nl = e.body->links();
+    for (int i = 0; i < nl; ++i) {
+      const auto k = static_cast<std::size_t>(i);
+      const LinkState l = e.body->link(i);
+      const LinkFluid& f = e.corr->link(i);
+      double cx, cy, cu, cv;
+      e.body->outline_point(e.centroid_s_m[k], 0.0, cx, cy, cu, cv);
+      const double r2 = (cx - l.x_m) * (cx - l.x_m) + (cy - l.y_m) * (cy - l.y_m);
+      const double mf = cfg_.internal_fluid_correction ? f.mass_kg : 0.0;
+      const double jf = cfg_.internal_fluid_correction ? f.inertia_kg_m2 + f.mass_kg * r2 : 0.0;
+      // keep the integrated inertia positive: at least 10 % of the link's own
+      const double mi = e.body->link_mass_kg(i);
+      e.add_m[k] = std::max(e.add_m[k] - mf, -0.9 * mi);
+      e.add_i[k] = std::max(e.add_i[k] - jf, -0.9 * e.body->link_inertia_kg_m2(i));
+    }
+    if (!e.body->set_extra_inertia(e.add_m, e.add_i)) {
+      std::fill(e.add_m.begin(), e.add_m.end(), 0.0);
+      std::fill(e.add_i.begin(), e.add_i.end(), 0.0);
+    }
+  }
 }
 
 EpisodeBatch::~EpisodeBatch() = default;
@@ -274,6 +384,8 @@ const MarkerLayout& EpisodeBatch::layout(int b) const { return eps_[static_cast<
 
 double EpisodeBatch::body_fluid_mass_ratio(int b) const { return eps_[static_cast<std::size_t>(b)].mass_ratio; }
 double EpisodeBatch::load_relaxation(int b) const { return eps_[static_cast<std::size_t>(b)].omega; }
+const std::vector<double>& EpisodeBatch::added_mass_kg(int b) const { return eps_[static_cast<std::size_t>(b)].add_m; }
+const std::vector<double>& EpisodeBatch::added_inertia_kg_m2(int b) const { return eps_[static_cast<std::size_t>(b)].add_i; }
 
 std::vector<CycleSpeed> EpisodeBatch::cycle_speeds(int b) const {
   const Episode& e = eps_[static_cast<std::size_t>(b)];
@@ -288,8 +400,21 @@ double EpisodeBatch::time_s() const { return units_.time_to_si(static_cast<doubl
 
 bool EpisodeBatch::running(int b) const { return eps_[static_cast<std::size_t>(b)].active; }
 
-void EpisodeBatch::place_markers(Episode& e, int b) {
+void EpisodeBatch::place_markers(Episode& e, int b, bool final) {
   const BodyPort& body = *e.body;
+  // a failed check ends the episode; in a sub-iteration (not final) it is only noted, for the
+  // last iterate of the step decides
+  e.check_failed = false;
+  e.markers_set = false;
+  auto fail = [&](sweep::Status st, const std::string& msg) {
+    if (final) {
+      end(e, st, msg);
+    } else {
+      e.check_failed = true;
+      e.check_status = st;
+      e.check_message = msg;
+    }
+  };
   const double dx = units_.dx_m();
   const double vs = units_.dt_s / dx;  // m/s → lu/ts
   double vmax = 0.0;
@@ -309,15 +434,15 @@ void EpisodeBatch::place_markers(Episode& e, int b) {
     ymin = std::min(ymin, y / dx); ymax = std::max(ymax, y / dx);
   }
   if (!finite) {
-    end(e, sweep::Status::diverged, "the body state is not finite (NaN or Inf) at t = " + std::to_string(time_s()) + " s");
+    fail(sweep::Status::diverged, "the body state is not finite (NaN or Inf) at t = " + std::to_string(time_s()) + " s");
     return;
   }
   if (vmax > cfg_.max_body_speed_lu) {
     std::ostringstream m;
     m << "body outline speed " << vmax << " lu/ts exceeds max_body_speed_lu = " << cfg_.max_body_speed_lu
       << " at t = " << time_s() << " s (unphysical body motion; check the model, e.g. f0)";
-    end(e, sweep::Status::diverged, m.str());
-    return;
+    fail(sweep::Status::diverged, m.str());
+    if (final) return;
   }
   // walls: half a node outside the first/last nodes; the outflow edge at nx − 1
   const double n = cfg_.resolution_lu;
@@ -330,15 +455,17 @@ void EpisodeBatch::place_markers(Episode& e, int b) {
     std::ostringstream m;
     m << "the body reached a wall at t = " << time_s() << " s (snout " << snout_gap_l
       << " L from the left wall, closest outline point " << side_gap_l << " L from the domain edge)";
-    end(e, sweep::Status::hit_wall, m.str());
-    return;
+    fail(sweep::Status::hit_wall, m.str());
+    if (final) return;
   }
   fluid_->set_markers(b, e.mx.data(), e.my.data(), e.mu.data(), e.mv.data());
+  e.markers_set = true;
   for (int g = 0; g < body.links(); ++g) {
     LinkState l = body.link(g);
     fluid_->set_torque_point(b, g, static_cast<float>(l.x_m / dx), static_cast<float>(l.y_m / dx));
   }
-  // the inner fluid's centroid velocities at t_n (lagged acceleration, COUPLING.md)
+  // the inner fluid's centroid velocities: at t_n in the explicit scheme (lagged acceleration),
+  // at t_{n+1} of the iterate in the implicit one (COUPLING.md)
   const int nl = body.links();
   std::vector<double> vcx(static_cast<std::size_t>(nl)), vcy(static_cast<std::size_t>(nl)), w(static_cast<std::size_t>(nl));
   for (int i = 0; i < nl; ++i) {
@@ -350,7 +477,7 @@ void EpisodeBatch::place_markers(Episode& e, int b) {
   e.corr->update(vcx.data(), vcy.data(), w.data(), units_.dt_s);
 }
 
-void EpisodeBatch::compute_loads(Episode& e, int b, const std::vector<double>& gf) {
+void EpisodeBatch::compute_loads(Episode& e, int b, const std::vector<double>& gf, bool relax) {
   const int G = fluid_->groups();
   const int nl = e.body->links();
   e.ib_fx_n = e.ib_fy_n = 0.0;
@@ -373,6 +500,7 @@ void EpisodeBatch::compute_loads(Episode& e, int b, const std::vector<double>& g
     e.fluid_loads.fx_n[k] = fx;
     e.fluid_loads.fy_n[k] = fy;
     e.fluid_loads.tz_nm[k] = tz;
+    if (!relax) continue;
     // first-order relaxation of the loads (COUPLING.md): unit gain at zero frequency, so the
     // impulse given to the body equals the fluid's, delayed by (1 − ω)/ω steps
     const double w = e.omega;  // L_{-1} = 0: the body starts at rest
@@ -382,46 +510,30 @@ void EpisodeBatch::compute_loads(Episode& e, int b, const std::vector<double>& g
   }
 }
 
+void EpisodeBatch::set_excitation(Episode& e, double t) {
+  if (e.drive.prescribed || e.drive.passive) {
+    std::fill(e.excitation.begin(), e.excitation.end(), 0.0);
+  } else if (!e.excitation.empty()) {
+    double u14[muscle::kActuators];
+    e.drive.pattern.excitations(t * 1e3, u14);  // reference ts = 1 ms
+    for (std::size_t k = 0; k < e.excitation.size() && k < static_cast<std::size_t>(muscle::kActuators); ++k) {
+      // mirrored: actuator k takes the excitation of its partner on the other side
+      const std::size_t src = e.drive.mirrored ? (k + muscle::kMyomeres) % muscle::kActuators : k;
+      e.excitation[k] = u14[src];
+    }
+  }
+}
+
 bool EpisodeBatch::step() {
   const int B = size();
   bool any = false;
   for (int b = 0; b < B; ++b) any = any || eps_[static_cast<std::size_t>(b)].active;
   if (!any) return false;
   const double t = time_s();
-
-  // 1. body → markers (bodies are independent: parallel)
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int b = 0; b < B; ++b) {
-    Episode& e = eps_[static_cast<std::size_t>(b)];
-    if (e.active) place_markers(e, b);
-  }
-  // 2. IB forcing + LBM step of every domain
-  fluid_->step();
-  const std::vector<double>& gf = fluid_->group_forces();
-  for (int b = 0; b < B; ++b) {
-    Episode& e = eps_[static_cast<std::size_t>(b)];
-    if (e.active && fluid_->status(b).diverged)
-      end(e, sweep::Status::diverged, "fluid diverged: " + fluid_->status(b).message);
-  }
-  // 3.–4. loads and the body step, in parallel threads
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int b = 0; b < B; ++b) {
-    Episode& e = eps_[static_cast<std::size_t>(b)];
-    if (!e.active) continue;
-    compute_loads(e, b, gf);
-    if (e.drive.prescribed || e.drive.passive) {
-      std::fill(e.excitation.begin(), e.excitation.end(), 0.0);
-    } else if (!e.excitation.empty()) {
-      double u14[muscle::kActuators];
-      e.drive.pattern.excitations(t * 1e3, u14);  // reference ts = 1 ms
-      for (std::size_t k = 0; k < e.excitation.size() && k < static_cast<std::size_t>(muscle::kActuators); ++k) {
-        // mirrored: actuator k takes the excitation of its partner on the other side
-        const std::size_t src = e.drive.mirrored ? (k + muscle::kMyomeres) % muscle::kActuators : k;
-        e.excitation[k] = u14[src];
-      }
-    }
-    e.body->step(units_.dt_s, e.excitation.data(), e.loads);
-  }
+  if (cfg_.coupling == Coupling::implicit)
+    step_implicit(t);
+  else
+    step_explicit(t);
   ++n_;
   const double t1 = time_s();
 #pragma omp parallel for schedule(dynamic, 1)
@@ -453,6 +565,149 @@ bool EpisodeBatch::step() {
     if (n_ >= n_total_) end(e, sweep::Status::ok, "");
   }
   return true;
+}
+
+void EpisodeBatch::step_explicit(double t) {
+  const int B = size();
+  // 1. body → markers (bodies are independent: parallel)
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (e.active) place_markers(e, b, true);
+  }
+  // 2. IB forcing + LBM step of every domain
+  fluid_->step();
+  const std::vector<double>& gf = fluid_->group_forces();
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (e.active && fluid_->status(b).diverged)
+      end(e, sweep::Status::diverged, "fluid diverged: " + fluid_->status(b).message);
+  }
+  // 3.–4. loads and the body step, in parallel threads
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (!e.active) continue;
+    compute_loads(e, b, gf, true);
+    set_excitation(e, t);
+    e.body->step(units_.dt_s, e.excitation.data(), e.loads);
+    ++e.coupling_evals;
+  }
+}
+
+namespace {
+void pack_loads(const LinkLoadsSI& l, std::vector<double>& v) {
+  const std::size_t n = l.fx_n.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    v[i] = l.fx_n[i];
+    v[n + i] = l.fy_n[i];
+    v[2 * n + i] = l.tz_nm[i];
+  }
+}
+void unpack_loads(const std::vector<double>& v, LinkLoadsSI& l) {
+  const std::size_t n = l.fx_n.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    l.fx_n[i] = v[i];
+    l.fy_n[i] = v[n + i];
+    l.tz_nm[i] = v[2 * n + i];
+  }
+}
+}  // namespace
+
+// The strongly coupled step (COUPLING.md): from the saved body state at t_n, step the body with
+// the loads L_k, force its markers at t_{n+1} into the fluid (force(): the IB alone, the fluid
+// does not move), take the fluid's loads F_k (the inner fluid with the acceleration of this
+// iterate), and let the quasi-Newton coupler choose L_{k+1}, until F_k = L_k; then the fluid step
+// with the forcing of the accepted iterate. The episodes of the batch iterate together; one that
+// has converged keeps its markers, and force() gives it the same answer again.
+void EpisodeBatch::step_implicit(double t) {
+  const int B = size();
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (!e.active) continue;
+    set_excitation(e, t);
+    e.body->save_state();
+    *e.corr_saved = *e.corr;
+    e.qn->begin_step();
+    e.converged = false;
+    for (int i = 0; i < e.body->links(); ++i) {
+      const LinkState l = e.body->link(i);
+      e.v0x[static_cast<std::size_t>(i)] = l.vx_m_s;
+      e.v0y[static_cast<std::size_t>(i)] = l.vy_m_s;
+      e.w0[static_cast<std::size_t>(i)] = l.omega_rad_s;
+    }
+    // the first guess (e.qx) is the last step's answer
+  }
+  const double dt = units_.dt_s;
+  for (int k = 0; k < cfg_.coupling_iterations; ++k) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int b = 0; b < B; ++b) {
+      Episode& e = eps_[static_cast<std::size_t>(b)];
+      if (!e.active || e.converged) continue;
+      if (k > 0) {
+        e.body->restore_state();
+        *e.corr = *e.corr_saved;
+      }
+      unpack_loads(e.qx, e.body_in);
+      e.body->step(dt, e.excitation.data(), e.body_in);
+      place_markers(e, b, false);
+    }
+    fluid_->force();
+    const std::vector<double>& gf = fluid_->group_forces();
+    bool all = true;
+#pragma omp parallel for schedule(dynamic, 1) reduction(&& : all)
+    for (int b = 0; b < B; ++b) {
+      Episode& e = eps_[static_cast<std::size_t>(b)];
+      if (!e.active || e.converged) continue;
+      ++e.coupling_evals;
+      if (!e.markers_set) {
+        e.converged = true;  // a non-finite iterate has no markers: the step ends the episode
+        continue;
+      }
+      compute_loads(e, b, gf, false);
+      // the answer in the body's terms: the fluid's loads plus the added inertia times the
+      // iterate's acceleration, which the body integrated itself
+      pack_loads(e.fluid_loads, e.qh);
+      const int nl = e.body->links();
+      for (int i = 0; i < nl; ++i) {
+        const auto q = static_cast<std::size_t>(i);
+        const LinkState l = e.body->link(i);
+        e.qh[q] += e.add_m[q] * (l.vx_m_s - e.v0x[q]) / dt;
+        e.qh[static_cast<std::size_t>(nl) + q] += e.add_m[q] * (l.vy_m_s - e.v0y[q]) / dt;
+        e.qh[static_cast<std::size_t>(2 * nl) + q] += e.add_i[q] * (l.omega_rad_s - e.w0[q]) / dt;
+      }
+      const double res = e.qn->update(e.qx.data(), e.qh.data(), e.qnext.data());
+      const double ans = e.qn->answer_norm();
+      if (!std::isfinite(res) || !std::isfinite(ans)) {
+        e.check_failed = true;
+        e.check_status = sweep::Status::diverged;
+        e.check_message = "the fluid loads of the coupling's sub-iterations are not finite at t = " + std::to_string(t) + " s";
+        e.converged = true;
+        continue;
+      }
+      e.answer_max = std::max(e.answer_max, ans);
+      if (res <= cfg_.coupling_tolerance * std::max(ans, 0.1 * e.answer_max)) {
+        e.converged = true;
+      } else {
+        e.qx.swap(e.qnext);
+        all = false;
+      }
+    }
+    if (all) break;
+  }
+  // the accepted iterate: the body state and the markers of its last evaluation
+  fluid_->advance();
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (!e.active) continue;
+    if (!e.converged) ++e.unconverged;
+    e.loads = e.fluid_loads;  // what the body felt, once converged
+    if (fluid_->status(b).diverged)
+      end(e, sweep::Status::diverged, "fluid diverged: " + fluid_->status(b).message);
+    else if (e.check_failed)
+      end(e, e.check_status, e.check_message);
+  }
 }
 
 void EpisodeBatch::sample_metrics(Episode& e, int /*b*/, double t) {
@@ -600,6 +855,8 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
   set("body_fluid_mass_ratio", e.mass_ratio);
   set("fluid_depth_m", units_.depth_m);
   set("load_relaxation", e.omega);
+  set("coupling_iterations_mean", e.steps > 0 ? static_cast<double>(e.coupling_evals) / static_cast<double>(e.steps) : kNaN);
+  set("coupling_unconverged_steps", static_cast<double>(e.unconverged));
   set("tail_beat_frequency_hz", 1.0 / e.period_s);
   set("activation_span_l", e.drive.prescribed ? kNaN : e.drive.pattern.span().length_l());
   if (e.course.size() < 2) return r;

@@ -104,8 +104,13 @@ class EpisodeBatch {
   const MarkerLayout& layout(int b) const;
   // body mass / fluid mass of its planform × the fluid depth, of episode b
   double body_fluid_mass_ratio(int b) const;
-  // the load relaxation weight ω of episode b, the same on every link (EpisodeConfig::load_relaxation)
+  // the load relaxation weight ω of episode b, the same on every link (EpisodeConfig::load_relaxation;
+  // 1 for the implicit coupling, whose loads are not relaxed)
   double load_relaxation(int b) const;
+  // implicit coupling: the added mass [kg] and moment of inertia [kg m²] per link that episode b
+  // measured from the fluid's answer (measure_added_inertia), less the inner fluid; empty otherwise
+  const std::vector<double>& added_mass_kg(int b) const;
+  const std::vector<double>& added_inertia_kg_m2(int b) const;
   // the forward speed of every whole tail-beat cycle of episode b so far (metrics_speed.h)
   std::vector<CycleSpeed> cycle_speeds(int b) const;
   const io::Units& units() const { return units_; }
@@ -113,8 +118,12 @@ class EpisodeBatch {
 
  private:
   struct Episode;
-  void place_markers(Episode& e, int b);
-  void compute_loads(Episode& e, int b, const std::vector<double>& gf);
+  void place_markers(Episode& e, int b, bool final);
+  void compute_loads(Episode& e, int b, const std::vector<double>& gf, bool relax);
+  void set_excitation(Episode& e, double t_s);
+  void step_explicit(double t_s);
+  void step_implicit(double t_s);
+  void measure_added_inertia();
   void sample_metrics(Episode& e, int b, double t_s);
   void sample_wake(Episode& e, int b, double t_s);
   void end(Episode& e, sweep::Status s, const std::string& msg);

@@ -129,6 +129,7 @@ const std::vector<std::string>& episode_keys() {
       "mrt_s_q", "smagorinsky_c",
       "domain_length_l", "domain_height_l", "snout_x_l", "snout_y_l", "heading_deg",
       "ib_kernel", "ib_iterations", "ib_warm_start", "marker_spacing_lu", "marker_collapse_width_lu", "internal_fluid_correction", "load_relaxation",
+      "coupling", "coupling_iterations", "coupling_tolerance", "coupling_reuse_steps",
       "wall_margin_l", "side_margin_l", "max_body_speed_lu",
       "wake_every_steps", "envelope_stations", "force_map_bins", "force_map_every_steps",
       "series", "series_every_steps", "snapshots", "backend", "batch", "prescribed"};
@@ -137,6 +138,7 @@ const std::vector<std::string>& episode_keys() {
 
 std::string to_string(IbKernel k) { return k == IbKernel::peskin4 ? "peskin4" : "peskin3"; }
 std::string to_string(Collision c) { return c == Collision::mrt ? "mrt" : "bgk"; }
+std::string to_string(Coupling c) { return c == Coupling::implicit ? "implicit" : "explicit"; }
 
 io::Units EpisodeConfig::units(double body_length_m) const {
   io::Units u = io::Units::for_resolution(resolution_lu, body_length_m);
@@ -209,6 +211,12 @@ EpisodeConfig parse_episode_config(const nlohmann::json& j, const std::string& s
     else
       c.load_relaxation = nullable_number(j, "load_relaxation", 0.0, 1.0, true, s, p);
   }
+  if (j.contains("coupling"))
+    c.coupling = choice(j, "coupling", {"explicit", "implicit"}, s, p) == "implicit" ? Coupling::implicit
+                                                                                   : Coupling::explicit_staggered;
+  if (j.contains("coupling_iterations")) c.coupling_iterations = integer(j, "coupling_iterations", 1, 1000, s, p);
+  if (j.contains("coupling_tolerance")) c.coupling_tolerance = number(j, "coupling_tolerance", 0.0, 1.0, true, s, p);
+  if (j.contains("coupling_reuse_steps")) c.coupling_reuse_steps = integer(j, "coupling_reuse_steps", 0, 100, s, p);
   if (j.contains("wall_margin_l")) c.wall_margin_l = number(j, "wall_margin_l", 0.0, 10.0, false, s, p);
   if (j.contains("side_margin_l")) c.side_margin_l = number(j, "side_margin_l", 0.0, 10.0, false, s, p);
   if (j.contains("max_body_speed_lu")) c.max_body_speed_lu = number(j, "max_body_speed_lu", 0.0, 1.0, true, s, p);

@@ -32,6 +32,7 @@ class ConfigError : public std::runtime_error {
 
 enum class IbKernel { peskin4, peskin3 };
 enum class Collision { mrt, bgk };
+enum class Coupling { explicit_staggered, implicit };
 
 // Prescribed travelling-wave kinematics (validation mode): the midline follows
 // y(s, t) = A(s) sin(2π (s/λ − f t)) in the head frame, A(s) = a0 + a1 s + a2 s² (s, A in L).
@@ -105,6 +106,19 @@ struct EpisodeConfig {
   // relaxation. JSON "auto" or null: ω = 1/(1 + max_i r_i + r_body) from the estimated feedback
   // mass ratios (load_relaxation.h), which a light (e.g. neutrally buoyant) body needs
   std::optional<double> load_relaxation = 0.3;
+  // the coupling scheme (COUPLING.md). "explicit" (default): the body gets the loads of the fluid
+  // step at t_n, relaxed by load_relaxation. "implicit": strongly coupled, the loads of every step
+  // are iterated (quasi-Newton, coupling_qn.h) until the body stepped with them gets them back from
+  // the fluid forced with its markers at t_{n+1}; no load relaxation (load_relaxation is not
+  // used) and no lag of the inner fluid; the fluid's added mass, measured once, is integrated
+  // with the links so that 2–4 sub-iterations suffice. Needs a body that can restore its state
+  // (BodyPort::supports_state).
+  Coupling coupling = Coupling::explicit_staggered;
+  int coupling_iterations = 30;       // implicit: at most this many fluid answers per step
+  // implicit: converged when ‖F − L‖ ≤ tol · max(‖F‖, 0.1 · the largest ‖F‖ of the episode so far)
+  // (torques divided by L/10 to compare with forces)
+  double coupling_tolerance = 1e-3;
+  int coupling_reuse_steps = 4;       // implicit: time steps whose secant columns are kept
 
   // stop conditions
   double wall_margin_l = 0.2;             // hit_wall when the snout is this close to the left wall
@@ -154,5 +168,6 @@ void validate(const EpisodeConfig& c, const std::string& source, const std::stri
 
 std::string to_string(IbKernel k);
 std::string to_string(Collision c);
+std::string to_string(Coupling c);
 
 }  // namespace fsi

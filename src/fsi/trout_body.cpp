@@ -2,6 +2,9 @@
 
 #include "fsi/calibration.h"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace fsi {
 
 body::Model episode_model(const nlohmann::json& overrides, const std::string& source) {
@@ -18,6 +21,10 @@ TroutBody::TroutBody(const body::Model& model, const Placement& p)
 double TroutBody::length_m() const { return trout_.anatomy().length_m; }
 double TroutBody::mass_kg() const { return trout_.anatomy().mass_kg; }
 double TroutBody::link_mass_kg(int i) const { return trout_.anatomy().links[static_cast<std::size_t>(i)].mass_kg; }
+
+double TroutBody::link_inertia_kg_m2(int i) const {
+  return trout_.anatomy().links[static_cast<std::size_t>(i)].inertia_kg_m2;
+}
 
 std::vector<double> TroutBody::link_edges_m() const {
   const auto& a = trout_.anatomy();
@@ -57,6 +64,16 @@ MuscleState TroutBody::muscle(int k) const {
 
 void TroutBody::prescribe(std::function<void(double, double*)> angles) {
   trout_.set_joint_program([angles](double t_s, std::array<double, body::kJoints>& out) { angles(t_s, out.data()); });
+}
+
+bool TroutBody::set_extra_inertia(const std::vector<double>& m, const std::vector<double>& i) {
+  if (m.size() != body::kLinks || i.size() != body::kLinks)
+    throw std::invalid_argument("TroutBody::set_extra_inertia: need one mass and one inertia per link");
+  std::array<double, body::kLinks> dm{}, di{};
+  std::copy(m.begin(), m.end(), dm.begin());
+  std::copy(i.begin(), i.end(), di.begin());
+  trout_.set_extra_inertia(dm, di);
+  return true;
 }
 
 void TroutBody::step(double dt_s, const double* excitation, const LinkLoadsSI& loads) {

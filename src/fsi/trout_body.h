@@ -27,6 +27,7 @@ class TroutBody final : public BodyPort {
   double length_m() const override;
   double mass_kg() const override;
   double link_mass_kg(int i) const override;
+  double link_inertia_kg_m2(int i) const override;
   int links() const override { return body::kLinks; }
   std::vector<double> link_edges_m() const override;
   double half_width_m(double s_m) const override;
@@ -47,11 +48,24 @@ class TroutBody final : public BodyPort {
 
   void step(double dt_s, const double* excitation, const LinkLoadsSI& loads) override;
 
+  bool supports_state() const override { return true; }
+  void save_state() override {
+    saved_ = trout_.save();
+    saved_power_w_ = power_w_;
+  }
+  void restore_state() override {
+    trout_.restore(saved_);
+    power_w_ = saved_power_w_;
+  }
+  bool set_extra_inertia(const std::vector<double>& mass_kg, const std::vector<double>& inertia_kg_m2) override;
+
   const body::Trout& trout() const { return trout_; }
 
  private:
   body::Trout trout_;
   double power_w_ = 0.0;
+  body::Trout::Snapshot saved_;
+  double saved_power_w_ = 0.0;
 };
 
 }  // namespace fsi

@@ -72,6 +72,24 @@ TEST(EpisodeConfig, MassRatioSetsTheDepthWhenGiven) {
   EXPECT_NE(error_of(R"({"load_relaxation": "fast"})").find("auto"), std::string::npos);
 }
 
+TEST(EpisodeConfig, CouplingSchemeAndItsSubIterations) {
+  const fsi::EpisodeConfig c;
+  EXPECT_EQ(c.coupling, fsi::Coupling::explicit_staggered);  // the default
+  const auto i = fsi::parse_episode_config(
+      nlohmann::json::parse(R"({"coupling": "implicit", "coupling_iterations": 12, "coupling_tolerance": 1e-4, "coupling_reuse_steps": 0})"),
+      "s.json");
+  EXPECT_EQ(i.coupling, fsi::Coupling::implicit);
+  EXPECT_EQ(i.coupling_iterations, 12);
+  EXPECT_DOUBLE_EQ(i.coupling_tolerance, 1e-4);
+  EXPECT_EQ(i.coupling_reuse_steps, 0);
+  EXPECT_EQ(fsi::to_string(i.coupling), "implicit");
+  const std::string e = error_of(R"({"coupling": "strong"})");
+  EXPECT_NE(e.find("/episode/coupling"), std::string::npos) << e;
+  EXPECT_NE(e.find("implicit"), std::string::npos) << e;
+  EXPECT_NE(error_of(R"({"coupling_tolerance": 0})").find("/episode/coupling_tolerance"), std::string::npos);
+  EXPECT_NE(error_of(R"({"coupling_iterations": 0})").find("/episode/coupling_iterations"), std::string::npos);
+}
+
 TEST(EpisodeConfig, TimeStepScaleShrinksTheStepAndTheLatticeViscosity) {
   // time_step_scale 0.25 at 40 lu/L: dt = 0.625 ms, 4x the steps, ν_lu and τ − 1/2 4x smaller,
   // the fluid depth unchanged; ib_warm_start is parsed as a boolean
