@@ -168,6 +168,9 @@ int run_simulate(const Options& o) {
   else
     std::fprintf(stderr, "  fluid depth %.3g mm (body/fluid mass ratio %.3g), load relaxation %.3g%s\n", batch.units().depth_m * 1e3,
                  batch.body_fluid_mass_ratio(0), batch.load_relaxation(0), cfg.load_relaxation ? "" : " (auto)");
+  if (cfg.coupling != fsi::Coupling::implicit && batch.body_fluid_mass_ratio(0) < 2.0)
+    std::fprintf(stderr, "  note: a light body (mass ratio < 2) needs the explicit coupling's load filter, whose lag changes the "
+                         "answer; --episode '{\"coupling\": \"implicit\"}' removes it (docs/COUPLING.md)\n");
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last = t0;

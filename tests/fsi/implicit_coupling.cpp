@@ -134,6 +134,11 @@ TEST(ImplicitCoupling, MeasuredAddedMassIsTheFluidTheMarkersDrag) {
   }
   EXPECT_GT((a[10] + est.links[10].inner_fluid_mass_kg) / est.links[10].body_mass_kg,
             (a[0] + est.links[0].inner_fluid_mass_kg) / est.links[0].body_mass_kg);
+  // the rotational part: the links integrate a positive moment of inertia, and the fluid adds
+  // to every link's own (the neutral body's inner fluid is about its own inertia)
+  const std::vector<double>& j = batch.added_inertia_kg_m2(0);
+  ASSERT_EQ(j.size(), a.size());
+  for (std::size_t i = 0; i < j.size(); ++i) EXPECT_GT(j[i], 0.0) << "link " << i;
 }
 
 TEST(ImplicitCoupling, NeedsABodyThatCanRestoreItsState) {
