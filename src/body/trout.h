@@ -141,9 +141,10 @@ class Trout {
   std::vector<double> state_vector() const;
 
   // A copy of the whole dynamic state, to step again from the same state (the sub-iterations of
-  // the strongly coupled scheme, docs/COUPLING.md): restore(save()) then step() gives bitwise
-  // the same state as the first step() from it. The joint program and the model are not part
-  // of it. Example:
+  // the strongly coupled scheme, docs/COUPLING.md): after restore(s) every step() from s gives
+  // bitwise the same state, whatever ran in between; it matches a step() from the original
+  // state to round-off (< 2e-11 relative: ODE renormalises the quaternion it is given). The
+  // joint program and the model are not part of it. Example:
   //   body::Trout::Snapshot s = fish.save();
   //   fish.step(dt, u, guess);  fish.restore(s);  fish.step(dt, u, better);
   struct Snapshot {

@@ -65,7 +65,7 @@ class BodyPort {
 
   // one saved copy of the dynamic state, for the sub-iterations of the strongly coupled scheme
   // (EpisodeConfig::coupling = implicit): step() after restore_state() must give what the first
-  // step() from the saved state gave for the same loads
+  // step() from the saved state gave for the same loads, up to round-off
   virtual bool supports_state() const { return false; }
   virtual void save_state() {}
   virtual void restore_state() {}

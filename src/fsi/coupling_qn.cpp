@@ -28,12 +28,6 @@ void LoadCoupler::begin_step() {
   use_kept_ = true;
 }
 
-int LoadCoupler::columns() const {
-  std::size_t m = now_.size();
-  for (const auto& s : kept_) m += s.size();
-  return static_cast<int>(std::min<std::size_t>(m, static_cast<std::size_t>(n_)));
-}
-
 double LoadCoupler::update(const double* x, const double* h, double* next) {
   const auto n = static_cast<Eigen::Index>(n_);
   Eigen::VectorXd z(n), r(n);

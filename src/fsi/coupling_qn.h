@@ -52,8 +52,6 @@ class LoadCoupler {
   // returns the scaled residual norm ‖h − x‖.
   double update(const double* x, const double* h, double* next);
   double answer_norm() const { return answer_norm_; }  // scaled ‖h‖ of the last update
-  int columns() const;                                 // secant columns in use now
-  int size() const { return n_; }
 
  private:
   struct Column {

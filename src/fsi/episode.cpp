@@ -217,7 +217,8 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
       e.corr_saved = std::make_unique<InternalFluidCorrection>(*e.corr);
       e.qx.assign(static_cast<std::size_t>(3 * nl), 0.0);
       e.qh = e.qnext = e.qx;
-      for (auto* v : {&e.body_in.fx_n, &e.body_in.fy_n, &e.body_in.tz_nm}) v->assign(static_cast<std::size_t>(nl), 0.0);
+      for (auto* v : {&e.body_in.fx_n, &e.body_in.fy_n, &e.body_in.tz_nm, &e.v0x, &e.v0y, &e.w0})
+        v->assign(static_cast<std::size_t>(nl), 0.0);
     }
     e.loads.fx_n.assign(static_cast<std::size_t>(nl), 0.0);
     e.loads.fy_n.assign(static_cast<std::size_t>(nl), 0.0);
@@ -313,8 +314,6 @@ void EpisodeBatch::measure_added_inertia() {
     const int nl = e.body->links();
     e.add_m.assign(static_cast<std::size_t>(nl), 0.0);
     e.add_i.assign(static_cast<std::size_t>(nl), 0.0);
-    e.v0x.assign(static_cast<std::size_t>(nl), 0.0);
-    e.v0y = e.w0 = e.v0x;
     place_markers(e, b, false);  // positions and torque points; the body is at rest
     *e.corr = *e.corr_saved;     // the probes are not a step
   }

@@ -4,9 +4,11 @@
 //
 // One step(): body state → markers (lattice units) → IB forcing + LBM step → per-link fluid loads
 // (− Σ F_IB ds + internal-fluid correction) → SI → body ODE step with muscle excitation →
-// metrics, stop conditions. An episode that ends (duration, hit_wall, diverged, invalid) stops
-// its body; the others go on. results() gives each episode's status, message, metrics (aligned
-// with episode_metrics()) and, when asked, its series.
+// metrics, stop conditions. With EpisodeConfig::coupling = implicit the body step comes first and
+// the loads are iterated within the step (step_implicit, docs/COUPLING.md). An episode that ends
+// (duration, hit_wall, diverged, invalid) stops its body; the others go on. results() gives
+// each episode's status, message, metrics (aligned with episode_metrics()) and, when asked, its
+// series.
 //
 // Example:
 //   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;  bodies.push_back(make_trout(...));
@@ -97,7 +99,8 @@ class EpisodeBatch {
   // for tests and tools
   ibm::FluidBatch& fluid() { return *fluid_; }
   const BodyPort& body(int b) const;
-  const LinkLoadsSI& last_loads(int b) const;      // the (relaxed) loads the body got in the last step
+  // the loads the body got in the last step: relaxed (explicit), the converged fluid loads (implicit)
+  const LinkLoadsSI& last_loads(int b) const;
   const LinkLoadsSI& last_fluid_loads(int b) const;  // the fluid's loads of the last step, before relaxation
   // the IB force on the fluid in the last step, summed over all markers of b [N] (SI)
   void ib_force_on_fluid(int b, double& fx_n, double& fy_n) const;
