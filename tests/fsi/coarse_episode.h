@@ -8,7 +8,9 @@
 
 #include <omp.h>
 
+#include <functional>
 #include <memory>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -45,6 +47,35 @@ inline std::unique_ptr<fsi::TroutBody> trout(const fsi::EpisodeConfig& c, double
       f0_n > 0.0 ? nlohmann::json{{"muscles", {{"f0_n", f0_n}}}} : nlohmann::json::object(), "test");
   return std::make_unique<fsi::TroutBody>(m, fsi::initial_placement(c, m.length_m));
 }
+
+// A trout behind a BodyPort that forwards the geometry, queries, prescribed mode and step to a
+// TroutBody but not its state saving (BodyPort's defaults): the base of the tests' modified
+// bodies (HeldTrout in prescribed_swimmer.cpp, a stateless one in implicit_coupling.cpp), which
+// override what they change.
+class WrappedTrout : public fsi::BodyPort {
+ public:
+  explicit WrappedTrout(std::unique_ptr<fsi::TroutBody> b) : b_(std::move(b)) {}
+  double length_m() const override { return b_->length_m(); }
+  double mass_kg() const override { return b_->mass_kg(); }
+  double link_mass_kg(int i) const override { return b_->link_mass_kg(i); }
+  int links() const override { return b_->links(); }
+  std::vector<double> link_edges_m() const override { return b_->link_edges_m(); }
+  double half_width_m(double s) const override { return b_->half_width_m(s); }
+  void outline_point(double s, double side, double& x, double& y, double& u, double& v) const override {
+    b_->outline_point(s, side, x, y, u, v);
+  }
+  fsi::LinkState link(int i) const override { return b_->link(i); }
+  void com(double& x, double& y, double& u, double& v) const override { b_->com(x, y, u, v); }
+  double heading_rad() const override { return b_->heading_rad(); }
+  int joints() const override { return b_->joints(); }
+  double joint_angle_rad(int j) const override { return b_->joint_angle_rad(j); }
+  bool supports_prescribed() const override { return true; }
+  void prescribe(std::function<void(double, double*)> a) override { b_->prescribe(std::move(a)); }
+  void step(double dt_s, const double* u, const fsi::LinkLoadsSI& loads) override { b_->step(dt_s, u, loads); }
+
+ protected:
+  std::unique_ptr<fsi::TroutBody> b_;
+};
 
 // the same small domain at the episode's default resolution (100 lu/L) and fluid (water): where
 // the fish must actually swim (at 40 lu/L its tail excursion is no wider than the IB kernel)

@@ -142,27 +142,13 @@ TEST(ImplicitCoupling, MeasuredAddedMassIsTheFluidTheMarkersDrag) {
 }
 
 TEST(ImplicitCoupling, NeedsABodyThatCanRestoreItsState) {
-  struct Frozen final : fsi::BodyPort {
-    std::unique_ptr<fsi::TroutBody> t;
-    double length_m() const override { return t->length_m(); }
-    double mass_kg() const override { return t->mass_kg(); }
-    int links() const override { return t->links(); }
-    std::vector<double> link_edges_m() const override { return t->link_edges_m(); }
-    double half_width_m(double s) const override { return t->half_width_m(s); }
-    double link_mass_kg(int i) const override { return t->link_mass_kg(i); }
-    void outline_point(double s, double side, double& x, double& y, double& u, double& v) const override {
-      t->outline_point(s, side, x, y, u, v);
-    }
-    fsi::LinkState link(int i) const override { return t->link(i); }
-    void com(double& x, double& y, double& u, double& v) const override { t->com(x, y, u, v); }
-    double heading_rad() const override { return t->heading_rad(); }
-    void step(double, const double*, const fsi::LinkLoadsSI&) override {}
+  // a trout that cannot save its state
+  struct Stateless final : fsi_test::WrappedTrout {
+    using WrappedTrout::WrappedTrout;
   };
   fsi::EpisodeConfig c = neutral(0.01);
-  auto f = std::make_unique<Frozen>();
-  f->t = fsi_test::trout(c);
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
-  bodies.push_back(std::move(f));
+  bodies.push_back(std::make_unique<Stateless>(fsi_test::trout(c)));
   try {
     fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
     FAIL() << "expected std::invalid_argument";

@@ -43,25 +43,9 @@ using fsi_test::trout;
 // The trout with its centre of mass held: it is stepped without the fluid loads (so it moves
 // exactly as the prescribed wave moves it in vacuum, recoil included, COM fixed), and the sum of
 // the fluid's axial loads of every step is kept.
-class HeldTrout final : public fsi::BodyPort {
+class HeldTrout final : public fsi_test::WrappedTrout {
  public:
-  explicit HeldTrout(std::unique_ptr<fsi::TroutBody> b) : b_(std::move(b)) {}
-  double length_m() const override { return b_->length_m(); }
-  double mass_kg() const override { return b_->mass_kg(); }
-  double link_mass_kg(int i) const override { return b_->link_mass_kg(i); }
-  int links() const override { return b_->links(); }
-  std::vector<double> link_edges_m() const override { return b_->link_edges_m(); }
-  double half_width_m(double s) const override { return b_->half_width_m(s); }
-  void outline_point(double s, double side, double& x, double& y, double& u, double& v) const override {
-    b_->outline_point(s, side, x, y, u, v);
-  }
-  fsi::LinkState link(int i) const override { return b_->link(i); }
-  void com(double& x, double& y, double& u, double& v) const override { b_->com(x, y, u, v); }
-  double heading_rad() const override { return b_->heading_rad(); }
-  int joints() const override { return b_->joints(); }
-  double joint_angle_rad(int j) const override { return b_->joint_angle_rad(j); }
-  bool supports_prescribed() const override { return true; }
-  void prescribe(std::function<void(double, double*)> a) override { b_->prescribe(std::move(a)); }
+  using WrappedTrout::WrappedTrout;
   void step(double dt_s, const double* u, const fsi::LinkLoadsSI& loads) override {
     double fx = 0.0;
     for (double f : loads.fx_n) fx += f;
@@ -86,7 +70,6 @@ class HeldTrout final : public fsi::BodyPort {
   }
 
  private:
-  std::unique_ptr<fsi::TroutBody> b_;
   std::vector<double> fx_, t_;
   double t_s_ = 0.0;
 };

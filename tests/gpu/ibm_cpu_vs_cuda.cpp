@@ -41,14 +41,7 @@ lbm::BatchConfig random_batch(int nb, int nx, int ny, std::mt19937& rng) {
   return cfg;
 }
 
-double max_rel_diff(const std::vector<float>& a, const std::vector<float>& b) {
-  double scale = 0.0, diff = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    scale = std::max(scale, std::fabs(static_cast<double>(a[i])));
-    diff = std::max(diff, std::fabs(static_cast<double>(a[i]) - b[i]));
-  }
-  return diff / std::max(scale, 1e-30);
-}
+using ibm_test::max_rel;
 
 TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
   if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
@@ -96,17 +89,12 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
     const auto& fc = cpu->group_forces();
     const auto& fg = gpu->group_forces();
     ASSERT_EQ(fc.size(), fg.size());
-    double scale = 0.0, diff = 0.0;
-    for (std::size_t i = 0; i < fc.size(); ++i) {
-      scale = std::max(scale, std::fabs(fc[i]));
-      diff = std::max(diff, std::fabs(fc[i] - fg[i]));
-    }
-    worst_force = std::max(worst_force, diff / scale);
+    worst_force = std::max(worst_force, max_rel(fc, fg));
   }
   double worst_field = 0.0;
   for (int b = 0; b < nb; ++b) {
     const lbm::Fields a = cpu->fields(b), c = gpu->fields(b);
-    worst_field = std::max({worst_field, max_rel_diff(a.rho, c.rho), max_rel_diff(a.ux, c.ux), max_rel_diff(a.uy, c.uy)});
+    worst_field = std::max({worst_field, max_rel(a.rho, c.rho), max_rel(a.ux, c.ux), max_rel(a.uy, c.uy)});
   }
   std::printf("[ibm cpu vs cuda] %d steps: max relative difference of group forces %.3g, of fields %.3g\n", steps,
               worst_force, worst_field);

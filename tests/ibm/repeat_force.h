@@ -19,17 +19,15 @@ struct RepeatForceResult {
   double fields = 0.0;         // max relative difference of ρ, u after advance() and after step()
 };
 
-inline double max_rel(const std::vector<double>& a, const std::vector<double>& b) {
+// max |a − b| / max |a| (fields or forces of two runs; also the CPU-vs-CUDA tests')
+template <class T>
+double max_rel(const std::vector<T>& a, const std::vector<T>& b) {
   double s = 0.0, d = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    s = std::max(s, std::fabs(a[i]));
-    d = std::max(d, std::fabs(a[i] - b[i]));
+    s = std::max(s, std::fabs(static_cast<double>(a[i])));
+    d = std::max(d, std::fabs(static_cast<double>(a[i]) - static_cast<double>(b[i])));
   }
   return d / std::max(s, 1e-300);
-}
-
-inline double max_rel(const std::vector<float>& a, const std::vector<float>& b) {
-  return max_rel(std::vector<double>(a.begin(), a.end()), std::vector<double>(b.begin(), b.end()));
 }
 
 // two identical batches of a ring of markers in a periodic box with a shear flow; five steps
