@@ -72,6 +72,7 @@ int run(const Options& o) {
   if (!o.backend.empty()) backend = o.backend;
   sweep::Study raw = sweep::load_study(o.study);
   sweep::Study study = sweep::parse_study(sweep::apply_overrides(raw.document, ev, backend), o.study);
+  study.model_file = raw.model_file;  // the document holds the model file's contents by now
 
   if (study.execution.threads > 0) omp_set_num_threads(study.execution.threads);
   const std::string out_path = o.out.empty() ? sweep::default_output_path(study) : o.out;

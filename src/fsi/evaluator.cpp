@@ -25,7 +25,7 @@ EpisodeEvaluator::EpisodeEvaluator(const sweep::EvaluatorConfig& config) : confi
     episode_.batch = static_cast<int>(config.batch_size);
   episode_.series = episode_.series || config.series;
   model_ = config.model;
-  model_source_ = src + ":/model";
+  model_source_ = config.model_file.empty() ? src + ":/model" : config.model_file + " (" + src + ":/model)";
   episode_model(model_, model_source_);  // validate the overrides now, before any point runs
   info_.name = "fsi";
   const bool cuda = episode_.backend == "cuda" || (episode_.backend == "auto" && ibm::cuda_available());

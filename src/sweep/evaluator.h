@@ -132,6 +132,7 @@ class EvaluationObserver {
 struct EvaluatorConfig {
   std::string study_path;        // for error messages
   nlohmann::json model;          // study "/model" (object, may be empty)
+  std::string model_file;       // the file "/model" came from ("" when inline): names it in errors
   nlohmann::json episode;        // study "/episode" (object; duration_s, resolution_lu, ...)
   nlohmann::json options;        // study "/<evaluator name>" section, e.g. "/surrogate" (or {})
   std::string options_pointer;   // "/surrogate"

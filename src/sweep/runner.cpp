@@ -18,6 +18,7 @@ EvaluatorConfig evaluator_config(const Study& study) {
   EvaluatorConfig c;
   c.study_path = study.path;
   c.model = study.model;
+  c.model_file = study.model_file;
   c.episode = study.episode;
   if (study.evaluator == "surrogate") {
     c.options = study.surrogate;

@@ -227,6 +227,28 @@ std::string file_stem(const std::string& path) {
   return dot == std::string::npos ? base : base.substr(0, dot);
 }
 
+// the body-model file `name` of the study `study_path` (relative names are relative to the
+// study's folder), parsed; errors name the study, /model and the file
+json read_model_file(const JsonReader& at, const std::string& study_path, const std::string& name,
+                     std::string* file_out) {
+  std::string file = name;
+  const auto slash = study_path.find_last_of('/');
+  if (!name.empty() && name[0] != '/' && slash != std::string::npos) file = study_path.substr(0, slash + 1) + name;
+  std::ifstream in(file);
+  if (!in) at.fail_message("cannot read the model file '" + file + "' (a name is relative to the study's folder)");
+  std::stringstream text;
+  text << in.rdbuf();
+  json m;
+  try {
+    m = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    at.fail_message("the model file '" + file + "' is not valid JSON: " + e.what());
+  }
+  if (!m.is_object()) at.fail_message("the model file '" + file + "' must hold a JSON object (the body-model overrides)");
+  *file_out = file;
+  return m;
+}
+
 }  // namespace
 
 std::string Study::canonical_json() const { return document.dump(); }
@@ -249,8 +271,16 @@ Study parse_study(const json& doc, const std::string& path) {
   s.description = r.string("description", "");
   s.evaluator = r.string("evaluator", "fsi");
   if (r.has("model")) {
-    r.at("model").require_object("the body-model overrides");
-    s.model = doc.at("model");
+    if (doc.at("model").is_string()) {
+      // a model file, relative to the study's folder: its contents replace the name in the
+      // effective document, so that the results file's study (and its identity for --resume)
+      // records the model itself, and an edited model file is a different study
+      s.model = read_model_file(r.at("model"), path, doc.at("model").get<std::string>(), &s.model_file);
+      s.document["model"] = s.model;
+    } else {
+      r.at("model").require_object("the body-model overrides, or the name of a model file");
+      s.model = doc.at("model");
+    }
   }
   if (r.has("episode")) {
     JsonReader e = r.at("episode");

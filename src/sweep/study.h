@@ -94,6 +94,7 @@ struct Study {
   std::string description;
   std::string evaluator = "fsi";
   nlohmann::json model = nlohmann::json::object();
+  std::string model_file;         // the model file that "/model" named, or "" (model inline)
   nlohmann::json episode = nlohmann::json::object();
   nlohmann::json surrogate;       // null when absent
   Space space;

@@ -181,3 +181,54 @@ TEST(Study, EditDistanceIsLevenshtein) {
 }
 
 }  // namespace
+
+// "model" may name a model file relative to the study's folder; the effective document (what the
+// results file records, and what its identity hash covers) holds the file's contents instead
+TEST(Study, ModelMayNameAFileWhoseContentsTheDocumentRecords) {
+  const std::string dir = ::testing::TempDir() + "study_model_file";
+  std::filesystem::create_directories(dir + "/models");
+  {
+    std::ofstream m(dir + "/models/soft.json");
+    m << R"({"skeleton": {"stiffness_scale": 0.1}})";
+  }
+  const std::string path = dir + "/s.json";
+  const json doc = json::parse(R"({"model": "models/soft.json", "space": {"t_act_ts": 60, "t_deact_ts": 41, "cdt_ts": 220},
+                                   "strategy": {"kind": "grid"}})");
+  const sweep::Study s = sweep::parse_study(doc, path);
+  EXPECT_EQ(s.model, json::parse(R"({"skeleton": {"stiffness_scale": 0.1}})"));
+  EXPECT_EQ(s.document.at("model"), s.model);
+  EXPECT_EQ(s.model_file, dir + "/models/soft.json");
+  EXPECT_EQ(sweep::evaluator_config(s).model_file, s.model_file);
+  // an edited model file is another study
+  const std::string before = s.identity_sha256();
+  {
+    std::ofstream m(dir + "/models/soft.json");
+    m << R"({"skeleton": {"stiffness_scale": 0.3}})";
+  }
+  EXPECT_NE(sweep::parse_study(doc, path).identity_sha256(), before);
+  // errors name the study, /model and the file
+  json missing = doc;
+  missing["model"] = "models/none.json";
+  try {
+    sweep::parse_study(missing, path);
+    ADD_FAILURE() << "a missing model file was accepted";
+  } catch (const std::exception& e) {
+    const std::string w = e.what();
+    EXPECT_NE(w.find(path + ": at /model: cannot read the model file '" + dir + "/models/none.json'"), std::string::npos)
+        << w;
+  }
+  {
+    std::ofstream m(dir + "/models/list.json");
+    m << "[1, 2]";
+  }
+  missing["model"] = "models/list.json";
+  try {
+    sweep::parse_study(missing, path);
+    ADD_FAILURE() << "a model file without an object was accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("must hold a JSON object"), std::string::npos) << e.what();
+  }
+  missing["model"] = 3;
+  EXPECT_NE(error_of(missing.dump()).find("/model: expected the body-model overrides, or the name of a model file"),
+            std::string::npos);
+}
