@@ -84,7 +84,8 @@ run() {
 }
 
 # The coupled episodes on the GPU with the episode defaults (water, 100 lu/L): the four reference
-# modes as one batch (studies/reference_modes.json) and, at the same time in a second process, the
+# modes as one batch (studies/reference_modes.json), then the same on the calibrated trout
+# (studies/reference_modes_calibrated.json) and, at the same time in a second process, the
 # prescribed carangiform wave for 10 s; then studies/cdt_phase.json for what is left of FSI_CDT_S
 # seconds (default 300; killed at the limit, it resumes on the next call when its results file,
 # $OUT/cdt_phase.h5 and its .journal, is put back at CDT_PHASE_FROM).
@@ -101,6 +102,9 @@ fsi() {
   "$bin/troutsweep" run studies/reference_modes.json --backend cuda --out "$out/reference_modes.h5" 2>&1 | tail -3
   echo "reference modes done after $((SECONDS - t0)) s"
   "$bin/troutsweep" status "$out/reference_modes.h5" --points 2>&1
+  "$bin/troutsweep" run studies/reference_modes_calibrated.json --backend cuda --out "$out/reference_modes_calibrated.h5" 2>&1 | tail -3
+  echo "calibrated reference modes done after $((SECONDS - t0)) s"
+  "$bin/troutsweep" status "$out/reference_modes_calibrated.h5" --points 2>&1
   wait "$presc"
   echo "-- prescribed wave, done after $((SECONDS - t0)) s"; grep -v "^wrote" "$out/simulate_prescribed.log"
   rm -f "$out/prescribed.h5"

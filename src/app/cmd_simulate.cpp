@@ -262,7 +262,8 @@ const app::Registrar reg{
           "  troutsweep simulate --t-act 60 --t-deact 41 --cdt-tbc 0.44 --snapshots 20 --out out/run.h5\n"
           "  troutsweep simulate --prescribed --resolution 60 --duration 4   # carangiform travelling wave\n"
           "  troutsweep simulate --mode 60-41-220 --episode '{\"body_fluid_mass_ratio\": 1, \"coupling\": \"implicit\"}' \\\n"
-          "      --model '{\"muscles\": {\"stress_pa\": 3000}}'      # neutrally buoyant, strongly coupled\n"
+          "      --model studies/models/trout_calibrated.json      # the calibrated trout: neutrally buoyant,\n"
+          "                                                         # strongly coupled (docs/COUPLING.md)\n"
           "  troutsweep plot out/run.h5\n"
           "Exit status: 0 ok, 3 the episode ended as diverged, hit_wall or invalid, 1 error.");
       sub.add_option("--mode", o->mode, "activation pattern T_ACT-T_DEACT-CDT in ts (1 ts = 1 ms), e.g. 60-41-220");

@@ -11,6 +11,14 @@
 // 1984, J. Exp. Biol. 109, 77: ~0.2 L in steady swimming of rainbow trout; Bainbridge 1958,
 // J. Exp. Biol. 35, 109) and a Strouhal number in 0.2–0.4 (Taylor, Nudds & Thomas 2003,
 // Nature 425, 707). The method, the runs and their result are in docs/COUPLING.md.
+//
+// That target is met by the calibrated trout, studies/models/trout_calibrated.json (σ = 4 kPa,
+// a passive caudal region, a spine of 0.1 × the whole-section stiffness) in the neutrally
+// buoyant, strongly coupled episode: 60-41-220 cruises at 0.41 BL/s, St 0.97, tail excursion
+// 0.20 L (a 10 cm trout at 2 Hz: 0.40 BL/s, St ≈ 1.0, 0.20 L; Webb et al. 1984). It departs from
+// SPEC's unit-depth slab and myomere layout, so the defaults below stay SPEC's: on the slab a
+// fish from rest approaches its cruise with τ ≈ 16 s and cannot reach it in a 10 s episode
+// (COUPLING.md, "The calibrated trout").
 #pragma once
 
 namespace fsi {
