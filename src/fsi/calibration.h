@@ -18,7 +18,8 @@
 // 0.20 L (a 10 cm trout at 2 Hz: 0.40 BL/s, St ≈ 1.0, 0.20 L; Webb et al. 1984). It departs from
 // SPEC's unit-depth slab and myomere layout, so the defaults below stay SPEC's: on the slab a
 // fish from rest approaches its cruise with τ ≈ 16 s and cannot reach it in a 10 s episode
-// (COUPLING.md, "The calibrated trout").
+// (COUPLING.md, "The calibrated trout"). Like σ it holds at kCalibrationResolutionLu: at 80 lu/L
+// the calibrated trout turns by 38° and swims at St 2.4.
 #pragma once
 
 namespace fsi {
