@@ -227,6 +227,22 @@ std::string file_stem(const std::string& path) {
   return dot == std::string::npos ? base : base.substr(0, dot);
 }
 
+// reads and parses the JSON file `path`; false when it cannot be opened (*parse_error empty) or is
+// not JSON (*parse_error the parser's message)
+bool read_json_file(const std::string& path, json* out, std::string* parse_error) {
+  std::ifstream in(path);
+  if (!in) return false;
+  std::stringstream text;
+  text << in.rdbuf();
+  try {
+    *out = json::parse(text.str());
+  } catch (const json::parse_error& e) {
+    *parse_error = e.what();
+    return false;
+  }
+  return true;
+}
+
 // the body-model file `name` of the study `study_path` (relative names are relative to the
 // study's folder), parsed; errors name the study, /model and the file
 json read_model_file(const JsonReader& at, const std::string& study_path, const std::string& name,
@@ -234,15 +250,12 @@ json read_model_file(const JsonReader& at, const std::string& study_path, const 
   std::string file = name;
   const auto slash = study_path.find_last_of('/');
   if (!name.empty() && name[0] != '/' && slash != std::string::npos) file = study_path.substr(0, slash + 1) + name;
-  std::ifstream in(file);
-  if (!in) at.fail_message("cannot read the model file '" + file + "' (a name is relative to the study's folder)");
-  std::stringstream text;
-  text << in.rdbuf();
   json m;
-  try {
-    m = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    at.fail_message("the model file '" + file + "' is not valid JSON: " + e.what());
+  std::string parse_error;
+  if (!read_json_file(file, &m, &parse_error)) {
+    if (parse_error.empty())
+      at.fail_message("cannot read the model file '" + file + "' (a name is relative to the study's folder)");
+    at.fail_message("the model file '" + file + "' is not valid JSON: " + parse_error);
   }
   if (!m.is_object()) at.fail_message("the model file '" + file + "' must hold a JSON object (the body-model overrides)");
   *file_out = file;
@@ -334,16 +347,10 @@ Study parse_study(const json& doc, const std::string& path) {
 }
 
 Study load_study(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the study file");
-  std::stringstream text;
-  text << in.rdbuf();
   json doc;
-  try {
-    doc = json::parse(text.str());
-  } catch (const json::parse_error& e) {
-    throw InputError(path + ": not valid JSON: " + e.what());
-  }
+  std::string parse_error;
+  if (!read_json_file(path, &doc, &parse_error))
+    throw InputError(path + (parse_error.empty() ? ": cannot open the study file" : ": not valid JSON: " + parse_error));
   return parse_study(doc, path);
 }
 

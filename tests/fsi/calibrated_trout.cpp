@@ -35,18 +35,15 @@ fsi::EpisodeResult run_60_41_220(const nlohmann::json& model) {
   c.viscosity_m2_s = 1.0e-6;  // water, as the calibration
   c.fluid_depth_m.reset();    // body_fluid_mass_ratio 1
   c.coupling = fsi::Coupling::implicit;
-  const body::Model m = fsi::episode_model(model, "test");
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
-  bodies.push_back(std::make_unique<fsi::TroutBody>(m, fsi::initial_placement(c, m.length_m)));
+  bodies.push_back(fsi_test::trout(c, model));
   fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
   while (batch.step()) {
   }
   return batch.results()[0];
 }
 
-double metric(const fsi::EpisodeResult& r, const char* name) {
-  return r.metrics[static_cast<std::size_t>(fsi::metric_index(name))];
-}
+using fsi_test::metric;
 
 TEST(CalibratedTrout, TheModelFileHoldsTheDocumentedCalibration) {
   const nlohmann::json j = calibrated_model();

@@ -12,8 +12,10 @@
 #include <memory>
 #include <vector>
 
+#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "fsi/episode.h"
 #include "fsi/episode_config.h"
 #include "fsi/trout_body.h"
 
@@ -40,12 +42,23 @@ inline fsi::EpisodeConfig coarse(double duration_s) {
   return c;
 }
 
-// the episodes' trout (the calibrated muscle stress, fsi/calibration.h) placed as episode c
-// places it, or one with a uniform f0 [N] when f0_n > 0
-inline std::unique_ptr<fsi::TroutBody> trout(const fsi::EpisodeConfig& c, double f0_n = 0.0) {
-  const body::Model m = fsi::episode_model(
-      f0_n > 0.0 ? nlohmann::json{{"muscles", {{"f0_n", f0_n}}}} : nlohmann::json::object(), "test");
+// the episodes' trout with the body-model overrides `model` (fsi::episode_model: the calibrated
+// muscle stress of fsi/calibration.h unless they set one), placed as episode c places it
+inline std::unique_ptr<fsi::TroutBody> trout(const fsi::EpisodeConfig& c, const nlohmann::json& model) {
+  const body::Model m = fsi::episode_model(model, "test");
   return std::make_unique<fsi::TroutBody>(m, fsi::initial_placement(c, m.length_m));
+}
+
+// the episodes' default trout, or one with a uniform f0 [N] when f0_n > 0
+inline std::unique_ptr<fsi::TroutBody> trout(const fsi::EpisodeConfig& c, double f0_n = 0.0) {
+  return trout(c, f0_n > 0.0 ? nlohmann::json{{"muscles", {{"f0_n", f0_n}}}} : nlohmann::json::object());
+}
+
+// the metric `name` of an episode's result (fsi::episode_metrics)
+inline double metric(const fsi::EpisodeResult& r, const char* name) {
+  const int i = fsi::metric_index(name);
+  EXPECT_GE(i, 0) << name;
+  return r.metrics[static_cast<std::size_t>(i)];
 }
 
 // A trout behind a BodyPort that forwards the geometry, queries, prescribed mode and step to a

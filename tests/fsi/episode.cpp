@@ -20,11 +20,7 @@ using fsi_test::coarse;
 
 using fsi_test::trout;
 
-double metric(const fsi::EpisodeResult& r, const char* name) {
-  const int i = fsi::metric_index(name);
-  EXPECT_GE(i, 0) << name;
-  return r.metrics[static_cast<std::size_t>(i)];
-}
+using fsi_test::metric;
 
 void run(fsi::EpisodeBatch& batch) {
   while (batch.step()) {

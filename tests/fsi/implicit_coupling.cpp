@@ -54,9 +54,7 @@ Outcome run(const fsi::EpisodeConfig& c, const char* mode = "60-41-220") {
   return r;
 }
 
-double metric(const fsi::EpisodeResult& r, const char* name) {
-  return r.metrics[static_cast<std::size_t>(fsi::metric_index(name))];
-}
+using fsi_test::metric;
 
 }  // namespace
 
