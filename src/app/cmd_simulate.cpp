@@ -30,13 +30,18 @@ const sweep::EvaluatorRegistrar fsi_evaluator{
     "fsi", "coupled IB-LBM fluid + ODE trout, self-propelled episodes (fsi::EpisodeEvaluator)",
     [](const sweep::EvaluatorConfig& cfg) { return std::make_unique<fsi::EpisodeEvaluator>(cfg); }};
 
+constexpr double kDefaultDurationS = 10.0;     // SPEC §6
+constexpr double kDefaultResolutionLu = 100.0;  // SPEC §1
+constexpr const char* kDefaultBackend = "auto";
+
 struct Options {
   std::string mode;
   std::optional<double> t_act, t_deact, cdt, cdt_tbc;
   double tbc = 500.0;
-  double resolution = 100.0;
-  double duration = 10.0;
-  std::string backend = "auto";
+  // unset: the --episode document's value, else the default (kDefault* below)
+  std::optional<double> resolution;
+  std::optional<double> duration;
+  std::optional<std::string> backend;
   std::string out;
   int snapshots = 0;
   bool prescribed = false;
@@ -111,9 +116,14 @@ int run_simulate(const Options& o) {
 
   // the one-point study this episode is (stored in the results file like any study)
   nlohmann::json episode = parse_json_option(o.episode_json, "--episode");
-  episode["duration_s"] = o.duration;
-  episode["resolution_lu"] = o.resolution;
-  episode["backend"] = o.backend;
+  // a flag given on the command line wins over the same setting in --episode; a setting that
+  // neither gives takes the command's default (10 s at 100 lu/L, backend auto)
+  if (o.duration || !episode.contains("duration_s")) episode["duration_s"] = o.duration.value_or(kDefaultDurationS);
+  if (o.resolution || !episode.contains("resolution_lu"))
+    episode["resolution_lu"] = o.resolution.value_or(kDefaultResolutionLu);
+  if (o.backend || !episode.contains("backend")) episode["backend"] = o.backend.value_or(kDefaultBackend);
+  const std::string requested_backend =
+      episode["backend"].is_string() ? episode["backend"].get<std::string>() : kDefaultBackend;
   episode["series"] = true;
   if (o.snapshots > 0) episode["snapshots"] = o.snapshots;
   if (o.viscosity) episode["viscosity_m2_s"] = *o.viscosity;
@@ -133,7 +143,7 @@ int run_simulate(const Options& o) {
          {{{"t_act_ts", pattern.t_act_ts}, {"t_deact_ts", pattern.t_deact_ts}, {"cdt_ts", pattern.cdt_ts},
            {"tbc_ts", pattern.tbc_ts}}}}}},
       {"outputs", {{"series", true}, {"plots", false}}},
-      {"execution", {{"backend", o.backend}, {"batch_size", 1}}}};
+      {"execution", {{"backend", requested_backend}, {"batch_size", 1}}}};
   const sweep::Study study = sweep::parse_study(doc, "troutsweep simulate");
   // errors name the option the setting came from (the command itself is named by main)
   const fsi::EpisodeConfig cfg = fsi::parse_episode_config(study.episode, "--episode (with the flags)", "");
@@ -272,15 +282,15 @@ const app::Registrar reg{
       sub.add_option("--cdt", o->cdt, "contraction duration of the first myomere [ts]");
       sub.add_option("--cdt-tbc", o->cdt_tbc, "the same as a fraction of the tail-beat cycle");
       sub.add_option("--tbc", o->tbc, "tail-beat cycle [ts]")->capture_default_str();
-      sub.add_option("--resolution", o->resolution, "lattice units per body length")->capture_default_str();
-      sub.add_option("--duration", o->duration, "simulated time [s]")->capture_default_str();
-      sub.add_option("--backend", o->backend, "cpu | cuda | auto")->capture_default_str();
+      sub.add_option("--resolution", o->resolution, "lattice units per body length (default 100)");
+      sub.add_option("--duration", o->duration, "simulated time [s] (default 10)");
+      sub.add_option("--backend", o->backend, "cpu | cuda | auto (default auto)");
       sub.add_option("--out", o->out, "results file (default results/simulate_<mode>.h5)");
       sub.add_option("--snapshots", o->snapshots, "vorticity snapshots (XDMF + HDF5 beside --out)");
       sub.add_flag("--prescribed", o->prescribed, "prescribed carangiform travelling wave instead of the muscles");
       sub.add_option("--f0", o->f0, "one peak force [N] for every myomere (default: the calibrated 5 kPa x muscle area)");
       sub.add_option("--viscosity", o->viscosity, "kinematic viscosity [m^2/s] (default 1e-6, water)");
-      sub.add_option("--episode", o->episode_json, "more episode settings: a JSON object or file");
+      sub.add_option("--episode", o->episode_json, "more episode settings: a JSON object or file (a flag given wins over the same setting here)");
       sub.add_option("--model", o->model_json, "body model overrides: a JSON object or file");
       sub.add_flag("--quiet", o->quiet, "no progress lines");
       return [o]() { return run_simulate(*o); };

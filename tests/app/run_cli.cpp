@@ -160,6 +160,21 @@ TEST(SimulateCli, BadEpisodeOrModelSettingNamesTheOptionAndThePointer) {
   EXPECT_NE(r.text.find("--model: /muscles/stress_pa: expected a number > 0"), std::string::npos) << r.text;
 }
 
+// --episode may carry duration_s and resolution_lu; the flags win only where they are given (a
+// default --duration used to overwrite the document's duration silently)
+TEST(SimulateCli, EpisodeDurationAndResolutionHoldUnlessAFlagGivesThem) {
+  const std::string d = temp_dir("simulate_episode");
+  // 20 lu/L: dt = 0.5 * 1 ms * 100/20 = 2.5 ms, so 0.01 s is 4 steps and 0.02 s is 8
+  auto r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --quiet --out " + d +
+              "/a.h5 --episode '{\"duration_s\": 0.01, \"resolution_lu\": 20}'");
+  EXPECT_EQ(r.rc, 0) << r.text;
+  EXPECT_NE(r.text.find("300 x 100 nodes, dt = 2.5 ms, 4 steps"), std::string::npos) << r.text;
+  r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --quiet --duration 0.02 --out " + d +
+         "/b.h5 --episode '{\"duration_s\": 0.01, \"resolution_lu\": 20}'");
+  EXPECT_EQ(r.rc, 0) << r.text;
+  EXPECT_NE(r.text.find("dt = 2.5 ms, 8 steps"), std::string::npos) << r.text;
+}
+
 TEST(RunCli, H5dumpAndH5pyReadTheResultsWithoutTroutsweep) {
   const std::string d = temp_dir("readers");
   ASSERT_EQ(sh(kBin + " run " + write(d + "/c.json", kStudy) + " --out " + d + "/c.h5 -q").rc, 0);
