@@ -115,9 +115,15 @@ STYLES = {
 }
 
 
-def write_series(g, t_act, t_deact, cdt, style="schema", duration_s=2.0, dt_s=0.002):
+def write_series(g, t_act, t_deact, cdt, style="schema", duration_s=2.0, dt_s=0.002, myomeres=None):
     f32 = np.float32
     st = STYLES[style]
+    if myomeres is not None:
+        # the layout the fsi evaluator stores: origin and insertion of the 14 muscles [L]
+        start, length = myomeres
+        lo = np.tile(start + length * np.arange(7), 2)
+        put(g, "muscle_origin_l", lo, "L", ["muscle"], dtype=f32)
+        put(g, "muscle_insertion_l", lo + length, "L", ["muscle"], dtype=f32)
     t = np.arange(0.0, duration_s, dt_s)
     put(g, st["t"][0], t, "s", st["t"][1], dtype=f32)
     u = excitation(t / 1e-3, t_act, t_deact, cdt)
@@ -224,7 +230,10 @@ def main():
     p.add_argument("--phi-max", type=float, default=360.0,
                    help="keep the grid's Φ ≤ this [deg] (a sector instead of the full circle)")
     p.add_argument("--drop", action="append", default=[], help="HDF5 path to delete afterwards")
+    p.add_argument("--myomeres", default=None, metavar="START,LENGTH",
+                   help="store a myomere layout [L] in the series (muscle_origin_l, muscle_insertion_l)")
     a = p.parse_args()
+    myomeres = tuple(float(x) for x in a.myomeres.split(",")) if a.myomeres else None
 
     if a.single:
         t_act = np.array([60.0])
@@ -320,7 +329,7 @@ def main():
             for j, pid in enumerate(ids):
                 g = ser.create_group(str(pid))
                 g.attrs.create("id", pid, dtype=np.int64)
-                write_series(g, t_act[pid], t_deact[pid], cdt[pid], a.series_style)
+                write_series(g, t_act[pid], t_deact[pid], cdt[pid], a.series_style, myomeres=myomeres)
                 if j == 0 and not a.no_snapshots:
                     stem = os.path.splitext(os.path.abspath(a.out))[0]
                     if a.series_style == "fsi":

@@ -52,6 +52,8 @@ class BodyPort {
   virtual double joint_angle_rad(int) const { return 0.0; }
   virtual int muscles() const { return 0; }
   virtual MuscleState muscle(int) const { return {}; }
+  // the arclengths of muscle k's origin and insertion on the straight body [m]; false if unknown
+  virtual bool muscle_span_m(int /*k*/, double& /*s_origin_m*/, double& /*s_insertion_m*/) const { return false; }
   // Σ |f_active · V| over the muscles during the last step [W] (SPEC §4)
   virtual double active_power_w() const { return 0.0; }
 

@@ -936,6 +936,19 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
     series2("muscle_excitation", "1", {"t", "muscle"}, nt, e.s_exc);
     series2("muscle_activation", "1", {"t", "muscle"}, nt, e.s_act);
     series2("muscle_force_n", "N", {"t", "muscle"}, nt, e.s_force);
+    // where the muscles lie on the body (the plots shade them there): arclength of each
+    // actuator's origin and insertion, the straight body's, in L
+    std::vector<float> m0, m1;
+    for (int k = 0; k < e.body->muscles(); ++k) {
+      double s0 = 0, s1 = 0;
+      if (!e.body->muscle_span_m(k, s0, s1)) break;
+      m0.push_back(static_cast<float>(s0 / body_length_m_));
+      m1.push_back(static_cast<float>(s1 / body_length_m_));
+    }
+    if (!m0.empty() && m0.size() == static_cast<std::size_t>(e.body->muscles())) {
+      series1("muscle_origin_l", "L", "muscle", m0);
+      series1("muscle_insertion_l", "L", "muscle", m1);
+    }
     series1("wake_t_s", "s", "t_wake", e.s_wake_t);
     series1("wke_m2_s2", "m^2/s^2", "t_wake", e.s_wke);
     series1("enstrophy_1_s2", "1/s^2", "t_wake", e.s_ens);

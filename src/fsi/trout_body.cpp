@@ -62,6 +62,13 @@ MuscleState TroutBody::muscle(int k) const {
   return MuscleState{m.excitation, m.activation, m.force_total_n};
 }
 
+bool TroutBody::muscle_span_m(int k, double& s_origin_m, double& s_insertion_m) const {
+  const body::MuscleInfo& m = trout_.anatomy().muscles[static_cast<std::size_t>(k)];
+  s_origin_m = m.s_origin_m;
+  s_insertion_m = m.s_insertion_m;
+  return true;
+}
+
 void TroutBody::prescribe(std::function<void(double, double*)> angles) {
   trout_.set_joint_program([angles](double t_s, std::array<double, body::kJoints>& out) { angles(t_s, out.data()); });
 }

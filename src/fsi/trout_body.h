@@ -41,6 +41,7 @@ class TroutBody final : public BodyPort {
   double joint_angle_rad(int j) const override;
   int muscles() const override { return muscle::kActuators; }
   MuscleState muscle(int k) const override;
+  bool muscle_span_m(int k, double& s_origin_m, double& s_insertion_m) const override;
   double active_power_w() const override { return power_w_; }
 
   bool supports_prescribed() const override { return true; }

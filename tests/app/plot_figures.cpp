@@ -16,6 +16,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -289,6 +290,28 @@ TEST_F(Plot, SeriesAsTheFsiEvaluatorNamesThem) {
       phase = true;
     }
   EXPECT_TRUE(phase) << "the envelope figure did not draw the phase";
+}
+
+// a model may move its myomeres (studies/models/trout_calibrated.json: 0.25–0.845 L); the figures
+// shade them where the point's stored layout (muscle_origin_l, muscle_insertion_l) puts them, and
+// at SPEC §4's default 0.3–1.0 L for a file that stores none
+TEST_F(Plot, MyomeresAreShadedWhereThePointsLayoutPutsThem) {
+  for (const auto& [flags, lo, hi] : {std::tuple<std::string, double, double>{"", 0.3, 1.0},
+                                      {" --myomeres 0.25,0.085", 0.25, 0.845}}) {
+    const fs::path file = synthetic("layout" + std::to_string(lo) + ".h5", "--single --series-style fsi" + flags);
+    const fs::path out = dir_ / ("figs" + std::to_string(lo));
+    const Output r = plot(file, "--out " + quote(out.string()));
+    ASSERT_EQ(r.status, 0) << r.output;
+    int checked = 0;
+    const json idx = index(out);
+    for (const auto& f : idx["figures"]) {
+      if (!f.contains("myomeres_l")) continue;
+      EXPECT_NEAR(f["myomeres_l"][0].get<double>(), lo, 1e-6) << f["name"] << flags;
+      EXPECT_NEAR(f["myomeres_l"][1].get<double>(), hi, 1e-6) << f["name"] << flags;
+      ++checked;
+    }
+    EXPECT_EQ(checked, 3) << "activation, envelope and vorticity record the layout" << flags;
+  }
 }
 
 TEST_F(Plot, SnapshotFileAloneDrawsItsVorticity) {

@@ -73,8 +73,19 @@ TEST(EpisodeEvaluator, ReturnsTheDeclaredMetricsForEveryPoint) {
       EXPECT_EQ(s.shape.size(), s.dims.size()) << s.name;
     }
     for (const char* name : {"com_x_m", "heading_rad", "joint_angle_rad", "muscle_excitation", "muscle_activation",
-                             "muscle_force_n", "tail_y_m", "envelope_pp_l", "force_map_fy_n_m"})
+                             "muscle_force_n", "tail_y_m", "envelope_pp_l", "force_map_fy_n_m", "muscle_origin_l",
+                             "muscle_insertion_l"})
       EXPECT_TRUE(series.count(name)) << "series " << name;
+    // the muscle layout the plots shade: SPEC §4's default, myomere i over [0.3 + 0.1 i, 0.4 + 0.1 i] L,
+    // the left side (muscles 7..13) mirroring the right
+    for (const auto& s : r[k].series) {
+      if (s.name != "muscle_origin_l" && s.name != "muscle_insertion_l") continue;
+      ASSERT_EQ(s.data.size(), 14u) << s.name;
+      EXPECT_EQ(s.units, "L");
+      EXPECT_EQ(s.dims, std::vector<std::string>{"muscle"});
+      const double end = s.name == "muscle_insertion_l" ? 0.1 : 0.0;
+      for (int m = 0; m < 14; ++m) EXPECT_NEAR(s.data[static_cast<std::size_t>(m)], 0.3 + 0.1 * (m % 7) + end, 1e-6) << s.name << m;
+    }
   }
   // mode 139-1-90 excites the first four myomeres only (SPEC §5): its span is 0.4 L
   EXPECT_NEAR(r[1].metrics[static_cast<std::size_t>(fsi::metric_index("activation_span_l"))], 0.4, 1e-12);

@@ -20,7 +20,7 @@ from . import style
 from .results import ResultsError
 
 N_MYOMERES = 7   # SPEC §4; actuators: right 0..6, left 7..13 (muscle/activation_pattern.h)
-MYOMERE_START_L = 0.3
+MYOMERE_START_L = 0.3   # SPEC §4's default layout, for files that do not store theirs
 MYOMERE_LENGTH_L = 0.1
 TIME, ARCLENGTH, MUSCLE = "time", "arclength", "muscle"
 
@@ -147,6 +147,25 @@ def find(group, *names):
     return None
 
 
+def myomere_spans(group):
+    """(lo, hi): arrays of N_MYOMERES arclengths [L], where myomere i lies on the straight body.
+
+    From the point's stored layout (muscle_origin_l, muscle_insertion_l: 14 muscles, right side
+    first; a model may move its myomeres, as studies/models/trout_calibrated.json does), else
+    SPEC §4's default layout [0.3 + 0.1 i, 0.4 + 0.1 i] L.
+    """
+    if group is not None and "muscle_origin_l" in group and "muscle_insertion_l" in group:
+        a = np.asarray(group["muscle_origin_l"][()], dtype=np.float64)
+        b = np.asarray(group["muscle_insertion_l"][()], dtype=np.float64)
+        if a.shape == b.shape == (2 * N_MYOMERES,) and np.all(np.isfinite(a)) and np.all(np.isfinite(b)):
+            return np.minimum(a, b)[:N_MYOMERES], np.maximum(a, b)[:N_MYOMERES]
+        raise ResultsError(f"{group.file.filename}: {group.name}/muscle_origin_l, muscle_insertion_l: "
+                           f"expected {2 * N_MYOMERES} finite arclengths each, found shapes "
+                           f"{a.shape} and {b.shape}")
+    i = np.arange(N_MYOMERES)
+    return MYOMERE_START_L + MYOMERE_LENGTH_L * i, MYOMERE_START_L + MYOMERE_LENGTH_L * (i + 1)
+
+
 def _title(what, mode, point):
     return f"{what} — mode {mode} (point {point})"
 
@@ -182,23 +201,20 @@ def draw_activation(index, group, point, mode):
 
     fig = style.new_figure(8.4, 6.4)
     axes = fig.subplots(2, 1, sharex=True)
-    s_lo, s_hi = MYOMERE_START_L, MYOMERE_START_L + N_MYOMERES * MYOMERE_LENGTH_L
+    lo, hi = myomere_spans(group)
+    centre = 0.5 * (lo + hi)
     for side, (ax, rows) in enumerate(zip(axes, (slice(0, 7), slice(7, 14)))):
         # one cell per sample, centred on its time (samples need not be evenly spaced)
-        im = ax.pcolormesh(t, MYOMERE_START_L + MYOMERE_LENGTH_L * (np.arange(7) + 0.5), a[rows],
-                           cmap="magma", vmin=0.0, vmax=1.0, shading="nearest")
-        ax.set_ylim(s_lo, s_hi)
+        im = ax.pcolormesh(t, centre, a[rows], cmap="magma", vmin=0.0, vmax=1.0, shading="nearest")
+        ax.set_ylim(lo[0], hi[-1])
         if u is not None:
             # the on/off edges of the excitation, one short vertical line per myomere row
             for i, row in enumerate(u[rows]):
                 on = row >= 0.5
                 edges = np.nonzero(on[1:] != on[:-1])[0]
-                lo = MYOMERE_START_L + MYOMERE_LENGTH_L * i
-                ax.vlines(0.5 * (t[edges] + t[edges + 1]), lo, lo + MYOMERE_LENGTH_L,
-                          colors="cyan", linewidths=0.9)
-        ax.set_yticks(MYOMERE_START_L + MYOMERE_LENGTH_L * (np.arange(7) + 0.5))
-        ax.set_yticklabels([f"{i}  ({MYOMERE_START_L + MYOMERE_LENGTH_L * (i + 0.5):.2f})"
-                            for i in range(7)], fontsize=8)
+                ax.vlines(0.5 * (t[edges] + t[edges + 1]), lo[i], hi[i], colors="cyan", linewidths=0.9)
+        ax.set_yticks(centre)
+        ax.set_yticklabels([f"{i}  ({c:.2f})" for i, c in enumerate(centre)], fontsize=8)
         ax.set_ylabel("myomere  (centre s [L])")
         side_name = ("right", "left")[side]
         ax.set_title(f"{side_name} side (actuators {rows.start}–{rows.stop - 1})", fontsize=10)
@@ -208,7 +224,7 @@ def draw_activation(index, group, point, mode):
     note = "\ncyan: on/off edges of the neural excitation u" if u is not None else ""
     fig.suptitle(_title(what, mode, point) + note, fontsize=11)
     return index.save(fig, name, point=point, kind="activation_map", mode=mode,
-                      series=act.path, x_label=t_label)
+                      series=act.path, x_label=t_label, myomeres_l=[float(lo[0]), float(hi[-1])])
 
 
 # ---- body-wave envelope ----
@@ -225,8 +241,8 @@ def draw_envelope(index, group, point, mode):
     a = env.values
     fig = style.new_figure(7.6, 4.4)
     ax = fig.add_subplot()
-    ax.axvspan(MYOMERE_START_L, MYOMERE_START_L + N_MYOMERES * MYOMERE_LENGTH_L, color="0.93",
-               lw=0, zorder=0, label="myomeres 0–6")
+    lo, hi = myomere_spans(group)
+    ax.axvspan(lo[0], hi[-1], color="0.93", lw=0, zorder=0, label="myomeres 0–6")
     ax.fill_between(s, -a / 2, a / 2, color="#4c72b0", alpha=0.4, lw=0, zorder=1,
                     label="±A(s)/2 (swept region)")
     ax.plot(s, a, "-o", color="#4c72b0", ms=3, lw=1.6, zorder=2, label="A(s), peak-to-peak")
@@ -260,7 +276,7 @@ def draw_envelope(index, group, point, mode):
             ax2.legend(fontsize=8.5, loc="center right")
             extra["phase_lag_deg"] = float(lag[-1])
     return index.save(fig, name, point=point, kind="envelope", mode=mode, series=env.path,
-                      x_label=s_label,
+                      x_label=s_label, myomeres_l=[float(lo[0]), float(hi[-1])],
                       tail_amplitude=float(a[-1]), **extra)
 
 

@@ -13,7 +13,8 @@ The snapshot file of a point is found, in this order, from:
   3. beside the results file FILE.h5: FILE_point<id>_vorticity.h5, FILE_vorticity.h5,
      FILE_snapshots.h5 (the last two only for a one-point file).
 
-Active muscles: myomere i spans s ∈ [0.3 + 0.1 i, 0.4 + 0.1 i] L (SPEC §4). Its state at a
+Active muscles: myomere i spans the arclengths the point stores (muscle_origin_l,
+muscle_insertion_l), else SPEC §4's default s ∈ [0.3 + 0.1 i, 0.4 + 0.1 i] L. Its state at a
 snapshot's time is the stored excitation series (nearest sample) when the point has one, else
 the neural excitation of the activation pattern of SPEC §5 computed from the point's t_act,
 t_deact, CDT and TBC (right side excited in [onset_i, offset_i) of each cycle, left side half a
@@ -38,8 +39,6 @@ from .results import ResultsError
 
 MAX_PANELS = 6
 N_MYOMERES = 7
-MYOMERE_START_L = 0.3
-MYOMERE_LENGTH_L = 0.1
 RIGHT_COLOUR, LEFT_COLOUR = "#ff7f0e", "#2ca02c"
 
 
@@ -258,14 +257,16 @@ def draw(index, group, point, mode, snap_path, pattern=None, excitation=None):
         return None
     if not os.path.exists(snap_path):
         raise ResultsError(f"{snap_path}: vorticity snapshot file not found")
+    from .series import myomere_spans  # local: series imports nothing from here
+    spans = myomere_spans(group)
     snaps = Snapshots(snap_path)
     try:
-        return _draw(index, snaps, point, mode, pattern, excitation)
+        return _draw(index, snaps, point, mode, pattern, excitation, spans)
     finally:
         snaps.close()
 
 
-def _draw(index, snaps, point, mode, pattern, excitation):
+def _draw(index, snaps, point, mode, pattern, excitation, spans):
     k_all = len(snaps.keys)
     chosen = np.unique(np.linspace(0, k_all - 1, min(k_all, MAX_PANELS)).round().astype(int))
     ncol = 1 if len(chosen) == 1 else 2
@@ -313,8 +314,7 @@ def _draw(index, snaps, point, mode, pattern, excitation):
                 for i in range(N_MYOMERES):
                     if u[side * N_MYOMERES + i] < 0.5:
                         continue
-                    lo = MYOMERE_START_L + MYOMERE_LENGTH_L * i
-                    sel = (f >= lo) & (f <= lo + MYOMERE_LENGTH_L)
+                    sel = (f >= spans[0][i]) & (f <= spans[1][i])
                     ax.plot(chain[sel, 0], chain[sel, 1], color=colour, lw=3.0,
                             solid_capstyle="butt", zorder=4)
         ax.set_xlim(x0, x1)
@@ -341,4 +341,5 @@ def _draw(index, snaps, point, mode, pattern, excitation):
     fig.suptitle(title, fontsize=11)
     fig.get_layout_engine().set(rect=(0, 0.05, 1, 0.95))
     return index.save(fig, "vorticity", point=point, kind="vorticity", mode=mode,
-                      snapshot_file=snaps.path, snapshots=[int(k) for k in chosen])
+                      snapshot_file=snaps.path, snapshots=[int(k) for k in chosen],
+                      myomeres_l=[float(spans[0][0]), float(spans[1][-1])])
