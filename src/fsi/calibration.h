@@ -18,8 +18,10 @@
 // 0.20 L (a 10 cm trout at 2 Hz: 0.40 BL/s, St ≈ 1.0, 0.20 L; Webb et al. 1984). It departs from
 // SPEC's unit-depth slab and myomere layout, so the defaults below stay SPEC's: on the slab a
 // fish from rest approaches its cruise with τ ≈ 16 s and cannot reach it in a 10 s episode
-// (COUPLING.md, "The calibrated trout"). Like σ it holds at kCalibrationResolutionLu: at 80 lu/L
-// the calibrated trout turns by 38° and swims at St 2.4.
+// (COUPLING.md, "The calibrated trout"). Like σ it holds at kCalibrationResolutionLu only and
+// absorbs the discretisation error there: its cruise is 0.19, 0.41, 0.57, 0.72 BL/s at 80, 100,
+// 120, 150 lu/L, and at 100 lu/L it moves by −26 % with 5 instead of 3 IB iterations
+// (COUPLING.md, "Resolution and step study of the calibrated trout").
 #pragma once
 
 namespace fsi {
