@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -68,6 +69,23 @@ int metric_index(const std::string& name) {
   for (std::size_t i = 0; i < m.size(); ++i)
     if (m[i].name == name) return static_cast<int>(i);
   return -1;
+}
+
+std::vector<std::string> implausible_metrics(const std::vector<double>& metrics) {
+  std::vector<std::string> out;
+  const int k = metric_index("froude_efficiency");
+  if (k < 0 || static_cast<std::size_t>(k) >= metrics.size()) return out;
+  const double eta = metrics[static_cast<std::size_t>(k)];
+  if (std::isfinite(eta) && eta > 1.0) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.3g", eta);
+    out.push_back(std::string("froude_efficiency = ") + buf +
+                  " exceeds 1: the fluid loads on the links are not physical. With the warm-started IB "
+                  "forcing (the default) spurious forces load neighbouring links against each other; "
+                  "\"ib_warm_start\": false with \"ib_iterations\": 8 in the episode settings removes them "
+                  "(docs/COUPLING.md, \"Resolution and step study of the calibrated trout\")");
+  }
+  return out;
 }
 
 Placement initial_placement(const EpisodeConfig& cfg, double body_length_m) {

@@ -67,6 +67,12 @@ struct EpisodeResult {
 const std::vector<sweep::MetricSpec>& episode_metrics();
 int metric_index(const std::string& name);  // −1 if unknown
 
+// physically impossible values among an episode's metrics (aligned with episode_metrics()), one
+// message each, empty when none: a Froude efficiency above 1 (useful thrust power larger than the
+// power given to the fluid) is what the warm-started forcing's spurious link loads produce
+// (COUPLING.md, "Resolution and step study of the calibrated trout")
+std::vector<std::string> implausible_metrics(const std::vector<double>& metrics);
+
 // where the snout starts, in the world frame of the fluid (node (0, 0) at the origin) [m]
 struct Placement {
   double snout_x_m = 0.0, snout_y_m = 0.0, heading_rad = 0.0;

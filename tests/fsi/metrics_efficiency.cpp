@@ -1,10 +1,13 @@
 // Tests of work, cost of transport and Froude efficiency on constructed cases.
 #include "fsi/metrics_efficiency.h"
 
+#include "fsi/episode.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 namespace {
@@ -70,6 +73,25 @@ TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
 TEST(Froude, EfficiencyIsUndefinedWithoutPowerInput) {
   EXPECT_TRUE(std::isnan(fsi::froude_efficiency(1.0, 0.1, 0.0)));
   EXPECT_TRUE(std::isnan(fsi::FroudeAccumulator(1.0).result().froude_efficiency));
+}
+
+// an efficiency above 1 cannot be physical: the episode reports it (the warm-started forcing gave
+// 1.9–4.9 in the neutrally buoyant runs of COUPLING.md, "Resolution and step study"; 0.38–0.81
+// without it); NaN (no power) and negative values (an unsteady, decelerating fish) are not flagged
+TEST(Froude, AnEfficiencyAboveOneIsReportedAsImplausible) {
+  std::vector<double> m(fsi::episode_metrics().size(), std::nan(""));
+  const auto k = static_cast<std::size_t>(fsi::metric_index("froude_efficiency"));
+  ASSERT_LT(k, m.size());
+  for (double eta : {0.55, 1.0, -34.0, std::nan("")}) {
+    m[k] = eta;
+    EXPECT_TRUE(fsi::implausible_metrics(m).empty()) << eta;
+  }
+  m[k] = 3.2957;
+  const std::vector<std::string> w = fsi::implausible_metrics(m);
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("froude_efficiency = 3.3 exceeds 1"), std::string::npos) << w[0];
+  EXPECT_NE(w[0].find("\"ib_warm_start\": false"), std::string::npos) << w[0];
+  EXPECT_TRUE(fsi::implausible_metrics({}).empty());
 }
 
 }  // namespace
