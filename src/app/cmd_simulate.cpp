@@ -256,8 +256,6 @@ int run_simulate(const Options& o) {
     else
       std::printf("cruise   not extrapolated (fewer than three cycles, or the speed is not converging)\n");
   }
-  for (const std::string& warning : fsi::implausible_metrics(rec.result.metrics))
-    std::fprintf(stderr, "troutsweep simulate: warning: %s\n", warning.c_str());
   std::printf("wrote %s%s%s\n", out.c_str(), cfg.snapshots > 0 ? " and " : "",
               cfg.snapshots > 0 ? (stem + ".xmf").c_str() : "");
   return res.status == sweep::Status::ok ? 0 : 3;

@@ -983,6 +983,10 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
     series2("force_map_fx_n_m", "N/m", {"t_force", "bin"}, ft.size(), fx);
     series2("force_map_fy_n_m", "N/m", {"t_force", "bin"}, ft.size(), fy);
   }
+  // an ok episode whose metrics cannot be physical says so in its message (results schema)
+  if (r.status == sweep::Status::ok)
+    for (const std::string& w : implausible_metrics(r.metrics))
+      r.message += (r.message.empty() ? "warning: " : "; warning: ") + w;
   return r;
 }
 

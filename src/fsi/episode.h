@@ -70,7 +70,8 @@ int metric_index(const std::string& name);  // −1 if unknown
 // physically impossible values among an episode's metrics (aligned with episode_metrics()), one
 // message each, empty when none: a Froude efficiency above 1 (useful thrust power larger than the
 // power given to the fluid) is what the warm-started forcing's spurious link loads produce
-// (COUPLING.md, "Resolution and step study of the calibrated trout")
+// (COUPLING.md, "Resolution and step study of the calibrated trout"). EpisodeBatch appends them to
+// the message of an ok episode ("warning: ...").
 std::vector<std::string> implausible_metrics(const std::vector<double>& metrics);
 
 // where the snout starts, in the world frame of the fluid (node (0, 0) at the origin) [m]

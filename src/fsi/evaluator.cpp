@@ -117,10 +117,6 @@ std::vector<sweep::PointResult> EpisodeEvaluator::run_batch(const std::vector<sw
     r.status = res[k].status;
     r.message = res[k].message;
     r.metrics = res[k].metrics;
-    // an ok point whose metrics cannot be physical says so in its message (results schema)
-    if (r.status == sweep::Status::ok)
-      for (const std::string& w : implausible_metrics(r.metrics))
-        r.message += (r.message.empty() ? "warning: " : "; warning: ") + w;
     r.metrics[static_cast<std::size_t>(metric_index("wall_time_s"))] = wall_s;
     r.series = std::move(res[k].series);
     r.finished = !stopped;
