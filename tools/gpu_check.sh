@@ -143,7 +143,7 @@ run_jobs() {
     results[k]=""
     local prev=""
     for arg in "$@"; do [ "$prev" = "--out" ] && results[k]="$arg"; prev="$arg"; done
-    ( s0=$SECONDS; OMP_NUM_THREADS="${JOB_THREADS:-2}" timeout "$limit" "$bin/troutsweep" "$@" > "$out/jobs/$k.log" 2>&1
+    ( s0=$SECONDS; OMP_NUM_THREADS="${JOB_THREADS:-2}" timeout -k 10 "$limit" "$bin/troutsweep" "$@" > "$out/jobs/$k.log" 2>&1
       echo "exit $? after $((SECONDS - s0)) s" >> "$out/jobs/$k.log" ) &
     echo "job $k started at $((SECONDS - t0)) s: troutsweep $line" >> "$out/jobs.log"
   done < "$file"

@@ -43,7 +43,8 @@ struct Options {
   std::optional<double> duration;
   std::optional<std::string> backend;
   std::string out;
-  int snapshots = 0;
+  bool overwrite = false;
+  std::optional<int> snapshots;  // unset: the --episode document's value (default none)
   bool prescribed = false;
   std::optional<double> f0;
   std::optional<double> viscosity;
@@ -52,13 +53,13 @@ struct Options {
   bool quiet = false;
 };
 
-muscle::ActivationParams pattern_of(const Options& o) {
+muscle::ActivationParams pattern_of(const Options& o, bool prescribed) {
   if (!o.mode.empty()) {
     if (o.t_act || o.t_deact || o.cdt || o.cdt_tbc)
       throw std::invalid_argument("--mode cannot be combined with --t-act/--t-deact/--cdt/--cdt-tbc");
     return muscle::parse_mode(o.mode, o.tbc);
   }
-  if (o.prescribed && !o.t_act && !o.t_deact && !o.cdt && !o.cdt_tbc) {
+  if (prescribed && !o.t_act && !o.t_deact && !o.cdt && !o.cdt_tbc) {
     // the travelling wave drives the body; the pattern only fills the one-point study's
     // parameter columns (the muscles stay unexcited)
     return muscle::parse_mode("60-41-220", o.tbc);
@@ -75,23 +76,40 @@ muscle::ActivationParams pattern_of(const Options& o) {
   return p;
 }
 
-nlohmann::json parse_json_option(const std::string& text, const char* option) {
+// a JSON option's value: an object written inline, or the name of a file holding one. `source`
+// is set to how errors name it: the option, and the file where there is one
+nlohmann::json parse_json_option(const std::string& text, const char* option, std::string& source) {
+  source = option;
   if (text.empty()) return nlohmann::json::object();
   std::string body = text;
-  if (text.front() != '{') {  // a file name
+  const std::size_t first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string::npos || text[first] != '{') {  // a file name
     std::ifstream in(text);
-    if (!in) throw std::invalid_argument(std::string(option) + ": cannot read file '" + text + "'");
+    if (!in)
+      throw std::invalid_argument(std::string(option) + ": cannot read file '" + text +
+                                  "' (give a JSON object such as '{\"duration_s\": 2}' or the name of a file holding one)");
     std::stringstream ss;
     ss << in.rdbuf();
     body = ss.str();
+    source = std::string(option) + " file " + text;
   }
   try {
     nlohmann::json j = nlohmann::json::parse(body);
-    if (!j.is_object()) throw std::invalid_argument(std::string(option) + ": expected a JSON object");
+    if (!j.is_object()) throw std::invalid_argument(source + ": expected a JSON object, found " + j.type_name());
     return j;
   } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(std::string(option) + ": not valid JSON: " + e.what());
+    throw std::invalid_argument(source + ": not valid JSON: " + e.what());
   }
+}
+
+// whether an episode document's "prescribed" entry (true/false or an object with "enabled",
+// default true) turns the travelling wave on; the entry itself is checked by parse_episode_config
+bool prescribed_in(const nlohmann::json& episode) {
+  if (!episode.contains("prescribed")) return false;
+  const nlohmann::json& p = episode.at("prescribed");
+  if (p.is_boolean()) return p.get<bool>();
+  if (p.is_object()) return !p.contains("enabled") || (p.at("enabled").is_boolean() && p.at("enabled").get<bool>());
+  return false;
 }
 
 std::string format_duration(double s) {
@@ -110,12 +128,9 @@ std::string fmt_g(double v) {
 }
 
 int run_simulate(const Options& o) {
-  const muscle::ActivationParams pattern = pattern_of(o);
-  if (auto c = pattern.check_constraints(); !c.ok() && !o.prescribed)
-    throw std::invalid_argument("pattern " + pattern.mode_name() + " is infeasible: " + c.message());
-
   // the one-point study this episode is (stored in the results file like any study)
-  nlohmann::json episode = parse_json_option(o.episode_json, "--episode");
+  std::string episode_source, model_source;
+  nlohmann::json episode = parse_json_option(o.episode_json, "--episode", episode_source);
   // a flag given on the command line wins over the same setting in --episode; a setting that
   // neither gives takes the command's default (10 s at 100 lu/L, backend auto)
   if (o.duration || !episode.contains("duration_s")) episode["duration_s"] = o.duration.value_or(kDefaultDurationS);
@@ -125,12 +140,19 @@ int run_simulate(const Options& o) {
   const std::string requested_backend =
       episode["backend"].is_string() ? episode["backend"].get<std::string>() : kDefaultBackend;
   episode["series"] = true;
-  if (o.snapshots > 0) episode["snapshots"] = o.snapshots;
+  if (o.snapshots) episode["snapshots"] = *o.snapshots;
   if (o.viscosity) episode["viscosity_m2_s"] = *o.viscosity;
-  if (o.prescribed && !episode.contains("prescribed")) episode["prescribed"] = true;
-  nlohmann::json model = parse_json_option(o.model_json, "--model");
+  if (o.prescribed) {
+    if (episode.contains("prescribed") && episode["prescribed"].is_object()) episode["prescribed"]["enabled"] = true;
+    else episode["prescribed"] = true;
+  }
+  const bool prescribed = prescribed_in(episode);
+  const muscle::ActivationParams pattern = pattern_of(o, prescribed);
+  if (auto c = pattern.check_constraints(); !c.ok() && !prescribed)
+    throw std::invalid_argument("pattern " + pattern.mode_name() + " is infeasible: " + c.message());
+  nlohmann::json model = parse_json_option(o.model_json, "--model", model_source);
   if (o.f0) model["muscles"]["f0_n"] = *o.f0;
-  const std::string name = o.prescribed ? std::string("simulate_prescribed") : "simulate_" + pattern.mode_name();
+  const std::string name = prescribed ? std::string("simulate_prescribed") : "simulate_" + pattern.mode_name();
   nlohmann::json doc = {
       {"name", name},
       {"description", "troutsweep simulate: one self-propelled episode"},
@@ -146,10 +168,14 @@ int run_simulate(const Options& o) {
       {"execution", {{"backend", requested_backend}, {"batch_size", 1}}}};
   const sweep::Study study = sweep::parse_study(doc, "troutsweep simulate");
   // errors name the option the setting came from (the command itself is named by main)
-  const fsi::EpisodeConfig cfg = fsi::parse_episode_config(study.episode, "--episode (with the flags)", "");
-  const body::Model m = fsi::episode_model(study.model, "--model");
+  const fsi::EpisodeConfig cfg = fsi::parse_episode_config(study.episode, episode_source + " (with the flags)", "");
+  const body::Model m = fsi::episode_model(study.model, model_source);
 
   const std::string out = o.out.empty() ? "results/" + name + ".h5" : o.out;
+  // refused before the episode runs, not after: the file may be a sweep's results
+  if (!o.overwrite && (std::filesystem::exists(out) || std::filesystem::exists(out + ".journal")))
+    throw std::invalid_argument("--out " + out + " exists (or its .journal does): give another --out, or --overwrite "
+                                "to replace it");
   if (auto dir = std::filesystem::path(out).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
 
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
@@ -277,7 +303,9 @@ const app::Registrar reg{
           "      --model studies/models/trout_calibrated.json      # the calibrated trout: neutrally buoyant,\n"
           "                                                         # strongly coupled (docs/COUPLING.md)\n"
           "  troutsweep plot out/run.h5\n"
-          "Exit status: 0 ok, 3 the episode ended as diverged, hit_wall or invalid, 1 error.");
+          "An existing --out file is not replaced unless --overwrite is given.\n"
+          "Exit status: 0 ok, 3 the episode ended as diverged or hit_wall, 1 error (an infeasible pattern, a bad\n"
+          "setting, an existing --out).");
       sub.add_option("--mode", o->mode, "activation pattern T_ACT-T_DEACT-CDT in ts (1 ts = 1 ms), e.g. 60-41-220");
       sub.add_option("--t-act", o->t_act, "onset delay of the last myomere [ts]");
       sub.add_option("--t-deact", o->t_deact, "offset delay of the last myomere [ts]");
@@ -288,9 +316,10 @@ const app::Registrar reg{
       sub.add_option("--duration", o->duration, "simulated time [s] (default 10)");
       sub.add_option("--backend", o->backend, "cpu | cuda | auto (default auto)");
       sub.add_option("--out", o->out, "results file (default results/simulate_<mode>.h5)");
-      sub.add_option("--snapshots", o->snapshots, "vorticity snapshots (XDMF + HDF5 beside --out)");
+      sub.add_option("--snapshots", o->snapshots, "vorticity snapshots (XDMF + HDF5 beside --out; 0: none, the default)");
+      sub.add_flag("--overwrite", o->overwrite, "replace an existing --out file (and its journal)");
       sub.add_flag("--prescribed", o->prescribed, "prescribed carangiform travelling wave instead of the muscles");
-      sub.add_option("--f0", o->f0, "one peak force [N] for every myomere (default: the calibrated 5 kPa x muscle area)");
+      sub.add_option("--f0", o->f0, "one peak force [N] for every myomere (default: the model's muscles/stress_pa x muscle area, 5 kPa for SPEC's body)");
       sub.add_option("--viscosity", o->viscosity, "kinematic viscosity [m^2/s] (default 1e-6, water)");
       sub.add_option("--episode", o->episode_json, "more episode settings: a JSON object or file (a flag given wins over the same setting here)");
       sub.add_option("--model", o->model_json, "body model overrides: a JSON object or file");

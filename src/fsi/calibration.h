@@ -6,11 +6,13 @@
 // the thin, soft tail (the joint stiffness falls 100× from the head to the tail) and gives a
 // standing wave instead of a travelling one (COUPLING.md). The episode applies σ unless the
 // study's `model` sets `muscles/stress_pa` or a uniform `muscles/f0_n` itself. One calibration for
-// the model, not per point: with the typical pattern 60-41-220 (TBC 0.5 s) the fish must beat
-// its tail with a trout-like peak-to-peak amplitude of 0.15–0.25 L (Webb, Kostecki & Stevens
-// 1984, J. Exp. Biol. 109, 77: ~0.2 L in steady swimming of rainbow trout; Bainbridge 1958,
-// J. Exp. Biol. 35, 109) and a Strouhal number in 0.2–0.4 (Taylor, Nudds & Thomas 2003,
-// Nature 425, 707). The method, the runs and their result are in docs/COUPLING.md.
+// the model, not per point. The target is a trout beating its tail at the pattern's frequency:
+// with 60-41-220 (TBC 0.5 s, 2 Hz) a 10 cm rainbow trout swims at ~0.40 BL/s with a peak-to-peak
+// tail excursion of ~0.20 L (0.15–0.25 L in steady swimming; Webb, Kostecki & Stevens 1984,
+// J. Exp. Biol. 109, 77; Bainbridge 1958, J. Exp. Biol. 35, 109), so St = f A / U ≈ 2 × 0.02 /
+// 0.04 ≈ 1.0. The St band 0.2–0.4 of cruising fish (Taylor, Nudds & Thomas 2003, Nature 425,
+// 707) belongs to faster swimming (several BL/s at ~0.2 L); at 2 Hz a trout is slow and its St
+// near 1. The method, the runs and their result are in docs/COUPLING.md.
 //
 // That target is met by the calibrated trout, studies/models/trout_calibrated.json (σ = 2.2 kPa,
 // a passive caudal region, a spine of 0.1 × the whole-section stiffness) in the neutrally
@@ -26,9 +28,10 @@
 
 namespace fsi {
 
-// calibrated specific muscle stress [Pa]: f0_i = σ A_i, 0.18 N (myomere 0) ... 0.012 N (myomere 6),
-// for SPEC's 1 mm slab; the neutrally buoyant fish (body_fluid_mass_ratio 1) needs 3 kPa for the
-// same A(L) (COUPLING.md)
+// the specific muscle stress [Pa] of SPEC's default body on SPEC's 1 mm slab: f0_i = σ A_i, 0.18 N
+// (myomere 0) ... 0.012 N (myomere 6), calibrated in 0.2.0 to the tail amplitude alone (A(L) 0.22 L;
+// COUPLING.md, "Calibration of f0"); St cannot be matched there, since the slab fish is still
+// accelerating at 10 s. The calibrated trout above sets its own σ (muscles/stress_pa 2200).
 inline constexpr double kCalibratedMuscleStressPa = 5.0e3;
 
 // the resolution [lu/L], viscosity [m²/s] and episode length [s] the calibration was done at

@@ -34,7 +34,7 @@ const std::vector<sweep::MetricSpec>& episode_metrics() {
       {"strouhal", "1", "f·A_tail/U_cruise, A_tail the lab-frame peak-to-peak tail excursion"},
       {"u_mean_m_s", "m/s", "U_mean in m/s"},
       {"u_cruise_m_s", "m/s", "U_cruise in m/s"},
-      {"lateral_drift_bl", "BL", "net displacement along the initial left, in body lengths"},
+      {"lateral_drift_bl", "BL", "net displacement along +y_f (the fish's initial right: lab +y for the default heading −x), in body lengths"},
       {"heading_change_deg", "deg", "last-cycle mean heading − initial heading"},
       {"tail_amplitude_pp_l", "L", "A(L): peak-to-peak tail excursion in the head frame, last 2 cycles"},
       {"tail_excursion_pp_l", "L", "peak-to-peak tail-tip excursion across the swimming path, lab frame, last 2 cycles"},
@@ -755,23 +755,26 @@ void EpisodeBatch::sample_metrics(Episode& e, int /*b*/, double t) {
   const double dke = deformation_kinetic_energy(ms).dke_m3_s2;
   if (t > 0.0) e.dke->push(t, dke);
 
-  // loads (of the step that led here) → Froude efficiency and force maps
+  // the fluid's loads of the step that led here (not the relaxed loads the explicit coupling gave
+  // the body, which lag them by (1 − ω)/ω steps) → Froude efficiency and force maps
   const int nl = body.links();
   if (t > 0.0) {
-    std::vector<double> ux(static_cast<std::size_t>(nl)), uy(static_cast<std::size_t>(nl));
+    const auto n = static_cast<std::size_t>(nl);
+    std::vector<double> ux(n), uy(n), om(n);
     for (int i = 0; i < nl; ++i) {
       LinkState l = body.link(i);
       ux[static_cast<std::size_t>(i)] = l.vx_m_s;
       uy[static_cast<std::size_t>(i)] = l.vy_m_s;
+      om[static_cast<std::size_t>(i)] = l.omega_rad_s;
     }
-    HydroSample h = hydro_sample(e.loads.fx_n.data(), e.loads.fy_n.data(), ux.data(), uy.data(),
-                                 static_cast<std::size_t>(nl), e.heading0);
+    const LinkLoadsSI& f = e.fluid_loads;
+    HydroSample h = hydro_sample(f.fx_n.data(), f.fy_n.data(), f.tz_nm.data(), ux.data(), uy.data(), om.data(), n,
+                                 e.heading0);
     const double u_fwd = cu * std::cos(e.heading0) + cv * std::sin(e.heading0);
     e.froude->add(t, h, u_fwd);
     if (e.steps % cfg_.force_map_every_steps == 0) {
       const auto edges = body.link_edges_m();
-      e.fmap->add_segments(t, edges.data(), edges.data() + 1, e.loads.fx_n.data(), e.loads.fy_n.data(),
-                           static_cast<std::size_t>(nl));
+      e.fmap->add_segments(t, edges.data(), edges.data() + 1, f.fx_n.data(), f.fy_n.data(), n);
     }
   }
 
@@ -835,6 +838,9 @@ void EpisodeBatch::end(Episode& e, sweep::Status s, const std::string& msg) {
   e.active = false;
   e.status = s;
   e.message = msg;
+  // the domain of an ended episode is no longer stepped (COUPLING.md): its stale markers would
+  // go on forcing a fluid that nothing reads, at the cost of a live domain
+  fluid_->freeze(static_cast<int>(&e - eps_.data()));
 }
 
 void EpisodeBatch::ib_force_on_fluid(int b, double& fx, double& fy) const {

@@ -137,7 +137,7 @@ struct EpisodeConfig {
   // stop conditions
   double wall_margin_l = 0.2;             // hit_wall when the snout is this close to the left wall
   double side_margin_l = 0.2;             // ... or any outline point this close to any wall
-  double max_body_speed_lu = 0.3;         // invalid (unphysical body motion) above this [lu/ts]
+  double max_body_speed_lu = 0.3;         // diverged (unphysical body motion) above this [lu/ts]
 
   // metrics
   int wake_every_steps = 10;              // wake metrics (WKE, enstrophy, AATV±) every k steps

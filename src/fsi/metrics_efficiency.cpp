@@ -31,14 +31,18 @@ Energetics energetics(double work_active_j, double duration_s, double body_mass_
   return e;
 }
 
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* ux_m_s,
-                         const double* uy_m_s, std::size_t n, double initial_heading_rad) {
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* tz_nm, const double* ux_m_s,
+                         const double* uy_m_s, const double* omega_rad_s, std::size_t n,
+                         double initial_heading_rad) {
+  if ((tz_nm == nullptr) != (omega_rad_s == nullptr))
+    throw std::invalid_argument("hydro_sample: give both the torques and the angular velocities, or neither");
   const double ex = std::cos(initial_heading_rad), ey = std::sin(initial_heading_rad);
   HydroSample h;
   for (std::size_t i = 0; i < n; ++i) {
     const double fa = fx_n[i] * ex + fy_n[i] * ey;
     if (fa > 0.0) h.thrust_n += fa; else h.drag_n += fa;
     h.power_hydro_w -= fx_n[i] * ux_m_s[i] + fy_n[i] * uy_m_s[i];
+    if (tz_nm != nullptr) h.power_hydro_w -= tz_nm[i] * omega_rad_s[i];
   }
   return h;
 }

@@ -11,6 +11,10 @@
 //   axial force along the initial heading e0:  f_i·e0
 //   thrust T  = Σ_i max(f_i·e0, 0),  drag D = Σ_i min(f_i·e0, 0)  (so T + D = net axial force)
 //   P_hydro   = −Σ_i f_i·u_i, the power the body delivers to the fluid
+// For rigid links the marker sum collapses exactly: with u_j = V + ω ẑ × r_j at the markers j
+// of a link, Σ_j f_j·u_j = F·V + T_z ω, F = Σ_j f_j and T_z = Σ_j (r_j × f_j)_z about the point
+// whose velocity V is (the link's centre of mass). So links pass their torques and angular
+// velocities too; point samples pass nullptr for both (no rotation term).
 // Froude efficiency over the trailing window (last 2 cycles):
 //   η = ⟨T⟩·⟨U⟩ / ⟨P_hydro⟩
 // with U the forward speed of the centre of mass along e0. This is the useful power of the
@@ -25,7 +29,7 @@
 //   double w_j = fsi::active_work_j(power_w, dt_s);
 //   fsi::Energetics e = fsi::energetics(w_j, duration_s, mass_kg, speed.forward_distance_m);
 //   fsi::FroudeAccumulator fr(1.0);                                  // last 2 cycles
-//   fsi::HydroSample h = fsi::hydro_sample(fx, fy, ux, uy, n, theta0);  // every step
+//   fsi::HydroSample h = fsi::hydro_sample(fx, fy, tz, ux, uy, om, n, theta0);  // every step, per link
 //   fr.add(t_s, h, u_forward_m_s);
 //   double eta = fr.result().froude_efficiency;
 #pragma once
@@ -55,9 +59,12 @@ struct HydroSample {
   double power_hydro_w = 0.0;  // −Σ f·u
 };
 
-// one instant: n points with fluid-on-body forces fx_n, fy_n and body velocities ux, uy (lab)
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* ux_m_s,
-                         const double* uy_m_s, std::size_t n, double initial_heading_rad);
+// one instant: n points or links with fluid-on-body forces fx_n, fy_n [N] and body velocities
+// ux, uy [m/s] (lab); for links also the fluid torques tz_nm [N m] about the centre of mass and
+// the angular velocities omega [rad/s] (both nullptr for points)
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* tz_nm, const double* ux_m_s,
+                         const double* uy_m_s, const double* omega_rad_s, std::size_t n,
+                         double initial_heading_rad);
 
 struct FroudeResult {
   double thrust_mean_n = 0.0;

@@ -114,6 +114,10 @@ class FluidBatch {
   // velocity interpolated at the markers with the IB kernel after the last forcing (B*M, b*M + j)
   virtual void marker_velocities(std::vector<float>& u, std::vector<float>& v) = 0;
 
+  // stop advancing domain b (its episode ended: hit_wall, a diverged body); its fields stay as
+  // they are and no divergence is reported for it any more. The batch's other domains go on.
+  virtual void freeze(int b) = 0;
+
   virtual const DomainStatus& status(int b) const = 0;
   // check every domain for divergence now (also done every divergence_interval steps)
   virtual void check_divergence() = 0;

@@ -114,6 +114,8 @@ class ImmersedBatch final : public FluidBatch {
 
   void marker_velocities(std::vector<float>& u, std::vector<float>& v) override { ib_.interpolate(u, v); }
 
+  void freeze(int b) override { lat_.freeze(b); }
+
   const DomainStatus& status(int b) const override { return status_.at(b); }
 
   void check_divergence() override {

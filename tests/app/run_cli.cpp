@@ -175,6 +175,49 @@ TEST(SimulateCli, EpisodeDurationAndResolutionHoldUnlessAFlagGivesThem) {
   EXPECT_NE(r.text.find("dt = 2.5 ms, 8 steps"), std::string::npos) << r.text;
 }
 
+// an existing results file is refused before the episode runs (it may be a sweep's results),
+// and replaced with --overwrite
+TEST(SimulateCli, AnExistingOutFileIsKeptUnlessOverwriteIsGiven) {
+  const std::string d = temp_dir("simulate_out");
+  const std::string base = kBin + " simulate --mode 60-41-220 --backend cpu --quiet --resolution 20 --duration 0.01 --out " + d + "/a.h5";
+  ASSERT_EQ(sh(base).rc, 0);
+  const auto size0 = std::filesystem::file_size(d + "/a.h5");
+  auto r = sh(base);
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("--out " + d + "/a.h5 exists (or its .journal does): give another --out, or --overwrite"),
+            std::string::npos) << r.text;
+  EXPECT_EQ(r.text.find("nodes, dt ="), std::string::npos) << "refused only after the episode ran:\n" << r.text;
+  EXPECT_EQ(std::filesystem::file_size(d + "/a.h5"), size0);
+  r = sh(base + " --overwrite");
+  EXPECT_EQ(r.rc, 0) << r.text;
+}
+
+// a flag given wins over the --episode document: --prescribed over "prescribed": false
+TEST(SimulateCli, ThePrescribedFlagWinsOverTheEpisodeDocument) {
+  const std::string d = temp_dir("simulate_prescribed");
+  auto r = sh(kBin + " simulate --prescribed --backend cpu --quiet --resolution 20 --duration 0.01 --out " + d +
+              "/p.h5 --episode '{\"prescribed\": {\"enabled\": false, \"frequency_hz\": 2}}'");
+  EXPECT_EQ(r.rc, 0) << r.text;
+  EXPECT_NE(r.text.find("troutsweep simulate: prescribed travelling wave at 2 Hz"), std::string::npos) << r.text;
+  EXPECT_NE(r.text.find("drive    prescribed travelling wave"), std::string::npos) << r.text;
+}
+
+// settings read from a file: the errors name the file as well as the option and the pointer
+TEST(SimulateCli, ASettingFromAFileIsNamedWithTheFile) {
+  const std::string d = temp_dir("simulate_files");
+  const std::string ep = write(d + "/episode.json", "  {\"smagorinsky\": 0.1}");  // leading blanks: still a file
+  auto r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --episode " + ep);
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("--episode file " + ep + " (with the flags): /smagorinsky: unknown key"), std::string::npos) << r.text;
+  const std::string bad = write(d + "/model.json", "{\"muscles\": ");
+  r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --model " + bad);
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("--model file " + bad + ": not valid JSON"), std::string::npos) << r.text;
+  r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --model " + d + "/none.json");
+  EXPECT_EQ(r.rc, 1) << r.text;
+  EXPECT_NE(r.text.find("--model: cannot read file '" + d + "/none.json'"), std::string::npos) << r.text;
+}
+
 TEST(RunCli, H5dumpAndH5pyReadTheResultsWithoutTroutsweep) {
   const std::string d = temp_dir("readers");
   ASSERT_EQ(sh(kBin + " run " + write(d + "/c.json", kStudy) + " --out " + d + "/c.h5 -q").rc, 0);

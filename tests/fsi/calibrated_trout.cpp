@@ -82,4 +82,81 @@ TEST(CalibratedTrout, ItsBodyWaveTravelsWhereTheSpecBodyFlaps) {
   EXPECT_GT(metric(cal, "tail_excursion_pp_l"), 0.10);
 }
 
+TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
+  // 60-41-220 is left–right symmetric: the left side repeats the right side's excitation half a
+  // cycle later, so over whole cycles neither side dominates; only the start breaks the symmetry
+  // (the right side fires first). The calibrated trout at the default 100 lu/L in water,
+  // neutrally buoyant and strongly coupled, is the configuration in which the fish really swims
+  // (at 40 lu/L it hardly advances, and a fish that does not swim is no test of its course), in
+  // the small test domain, for 2 cycles.
+  // Tolerance: the cycle-mean heading within 2° of the initial heading and the lateral drift
+  // within 0.01 L after 2 cycles, while the fish advances by more than 0.03 L. In the full
+  // domain the 10 s run measured +0.27° and 0.0006 L at 1 s (cycle-mean heading −2.5° over the
+  // first cycle, the start's asymmetry, then +0.3°, −0.1°, +1.8°). Not covered: from the 4th
+  // cycle on the same fish turns steadily at 100 lu/L, +38° in 10 s (+1° at 150 lu/L; a known
+  // limit, docs/COUPLING.md "The calibration with the 0.6.0 forcing").
+  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(1.0));
+  c.fluid_depth_m.reset();  // body_fluid_mass_ratio 1
+  c.coupling = fsi::Coupling::implicit;
+  std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
+  bodies.push_back(fsi_test::trout(c, calibrated_model()));
+  double x0, y0, u0, v0;
+  bodies[0]->com(x0, y0, u0, v0);
+  fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
+  while (batch.step()) {
+  }
+  const fsi::EpisodeResult r = batch.results()[0];
+  ASSERT_EQ(r.status, sweep::Status::ok) << r.message;
+  double x, y, u, v;
+  batch.body(0).com(x, y, u, v);
+  const double advance_l = (x0 - x) / 0.1;  // heading −x
+  std::printf("symmetric pattern, calibrated trout, 2 cycles at 100 lu/L: advance %.4f L, U_mean %.4f BL/s, heading "
+              "change %+.3f deg, lateral drift %+.5f L\n",
+              advance_l, metric(r, "u_mean_bl_s"), metric(r, "heading_change_deg"), metric(r, "lateral_drift_bl"));
+  EXPECT_GT(advance_l, 0.03);
+  EXPECT_LT(std::abs(metric(r, "heading_change_deg")), 2.0);
+  EXPECT_LT(std::abs(metric(r, "lateral_drift_bl")), 0.01);
+}
+
+TEST(CalibratedTrout, ASwimmerReachingTheLeftWallEndsAsHitWallAndItsDomainStops) {
+  // SPEC §6: an episode ends when the snout reaches the left wall. The calibrated trout (the
+  // configuration of the test above, which advances 0.073 L in 2 cycles) starts with its snout
+  // 0.03 L outside the wall margin (wall_margin_l 0.2 L); a passive fish shares the batch. The
+  // swimmer must end as hit_wall within 0.75 s (measured: at 0.64 s), with a message naming the wall; its domain is
+  // then frozen (its fields do not change any more) while the other episode runs to the end, ok.
+  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(0.75));
+  c.fluid_depth_m.reset();
+  c.coupling = fsi::Coupling::implicit;
+  c.snout_x_l = c.wall_margin_l + 0.03;
+  std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
+  bodies.push_back(fsi_test::trout(c, calibrated_model()));
+  bodies.push_back(fsi_test::trout(c, calibrated_model()));
+  fsi::EpisodeDrive swim{muscle::parse_mode("60-41-220")}, rest = swim;
+  rest.passive = true;
+  fsi::EpisodeBatch batch(c, std::move(bodies), {swim, rest});
+  std::vector<float> ux_at_end;
+  double t_end = -1.0;
+  while (batch.step()) {
+    if (t_end < 0.0 && !batch.running(0)) {
+      t_end = batch.time_s();
+      ux_at_end = batch.fluid().fields(0).ux;
+    }
+  }
+  const auto r = batch.results();
+  std::printf("swimmer: %s at %.3f s: %s; resting fish: %s after %.2f s\n", sweep::status_name(r[0].status), t_end,
+              r[0].message.c_str(), sweep::status_name(r[1].status), r[1].simulated_s);
+  EXPECT_EQ(r[0].status, sweep::Status::hit_wall) << r[0].message;
+  EXPECT_NE(r[0].message.find("the body reached a wall"), std::string::npos) << r[0].message;
+  EXPECT_GT(t_end, 0.0);
+  EXPECT_LT(t_end, 0.75);
+  EXPECT_EQ(r[1].status, sweep::Status::ok) << r[1].message;
+  EXPECT_NEAR(r[1].simulated_s, 0.75, 1e-9);
+  ASSERT_FALSE(ux_at_end.empty());
+  const std::vector<float> ux_now = batch.fluid().fields(0).ux;
+  ASSERT_EQ(ux_now.size(), ux_at_end.size());
+  std::size_t changed = 0;
+  for (std::size_t k = 0; k < ux_now.size(); ++k) changed += ux_now[k] != ux_at_end[k];
+  EXPECT_EQ(changed, 0u) << "the ended episode's fluid was still advanced";
+}
+
 }  // namespace

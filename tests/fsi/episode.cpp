@@ -173,23 +173,8 @@ TEST(Episode, ExcitationMovesItForwardAndMirrorMirrorsTheCourse) {
   EXPECT_NEAR(h0, -h1, 1e-4);
 }
 
-TEST(Episode, SymmetricPatternKeepsCourse) {
-  // The pattern is left–right symmetric: the left side repeats the right side's excitation half
-  // a cycle later, so over whole cycles neither side dominates. Only the start breaks the
-  // symmetry (the right side fires first). Over 2 cycles the heading must stay within 5° of the
-  // initial heading and the lateral drift within 0.02 L.
-  auto c = coarse(1.0);
-  std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
-  bodies.push_back(trout(c));
-  fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
-  run(batch);
-  auto r = batch.results()[0];
-  ASSERT_EQ(r.status, sweep::Status::ok) << r.message;
-  std::printf("symmetric pattern: heading change %+.3f deg, lateral drift %+.4f L\n", metric(r, "heading_change_deg"),
-              metric(r, "lateral_drift_bl"));
-  EXPECT_LT(std::abs(metric(r, "heading_change_deg")), 5.0);
-  EXPECT_LT(std::abs(metric(r, "lateral_drift_bl")), 0.02);
-}
+// the symmetric pattern's course: CalibratedTrout.ASymmetricPatternKeepsCourseOverItsFirstCycles
+// (tests/fsi/calibrated_trout.cpp), at the default resolution, where the fish swims
 
 TEST(Episode, DivergingEpisodeEndsAloneInItsBatch) {
   // an absurd peak force (100 N per myomere, ~2000× the calibrated value) makes the body move

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,11 +35,46 @@ TEST(Froude, ThrustAndDragAreThePositiveAndNegativeAxialParts) {
   // heading −x: forward is −x, so lab fx = −3 is 3 N of thrust
   const double fx[4] = {-3.0, 1.0, -2.0, 0.5}, fy[4] = {0.0, 1.0, 0.0, -1.0};
   const double ux[4] = {-0.1, -0.1, -0.1, -0.1}, uy[4] = {0.0, 0.2, 0.0, -0.3};
-  const fsi::HydroSample h = fsi::hydro_sample(fx, fy, ux, uy, 4, kPi);
+  const fsi::HydroSample h = fsi::hydro_sample(fx, fy, nullptr, ux, uy, nullptr, 4, kPi);
   EXPECT_NEAR(h.thrust_n, 5.0, 1e-12);
   EXPECT_NEAR(h.drag_n, -1.5, 1e-12);
   // P = −Σ f·u = −(0.3 − 0.1 + 0.2 − 0.05) − (0.2 + 0.3) = −0.85
   EXPECT_NEAR(h.power_hydro_w, -0.85, 1e-12);
+}
+
+TEST(Froude, ALinksPowerIsTheSumOverItsMarkersIncludingTheRotation) {
+  // a rigid link with centre of mass c moves with V and turns with ω; its markers j at r_j from c
+  // move with u_j = V + ω ẑ × r_j. The power the fluid forces f_j take out of it,
+  // Σ_j f_j·u_j, equals F·V + T_z ω (F = Σ f_j, T_z = Σ (r_j × f_j)_z): the link form must carry
+  // the torque term, which a yawing or pitching link delivers even where V = 0
+  const int M = 40;
+  const double c[2] = {0.31, -0.07}, V[2] = {-0.12, 0.045}, w = 3.7;
+  double mx[M], my[M], ux[M], uy[M], fx[M], fy[M];
+  double F[2] = {0.0, 0.0}, T = 0.0;
+  for (int j = 0; j < M; ++j) {
+    const double a = 0.25 + 0.8 * j / M;  // markers around an outline, not symmetric about c
+    mx[j] = c[0] + 0.009 * std::cos(6.0 * a) + 0.002 * j / M;
+    my[j] = c[1] + 0.004 * std::sin(6.0 * a);
+    const double rx = mx[j] - c[0], ry = my[j] - c[1];
+    ux[j] = V[0] - w * ry;
+    uy[j] = V[1] + w * rx;
+    fx[j] = 1e-3 * std::sin(1.3 * j + 0.2);
+    fy[j] = 1e-3 * std::cos(0.7 * j - 0.4);
+    F[0] += fx[j];
+    F[1] += fy[j];
+    T += rx * fy[j] - ry * fx[j];
+  }
+  const double markers = fsi::hydro_sample(fx, fy, nullptr, ux, uy, nullptr, M, kPi).power_hydro_w;
+  const double om = w, Vx = V[0], Vy = V[1];
+  const double link = fsi::hydro_sample(&F[0], &F[1], &T, &Vx, &Vy, &om, 1, kPi).power_hydro_w;
+  const double without_rotation = fsi::hydro_sample(&F[0], &F[1], nullptr, &Vx, &Vy, nullptr, 1, kPi).power_hydro_w;
+  std::printf("link power: markers %.12e W, link %.12e W, link without T w %.12e W\n", markers, link, without_rotation);
+  EXPECT_NEAR(link, markers, 1e-15);
+  EXPECT_GT(std::abs(without_rotation - markers), 1e-3 * std::abs(markers));  // the term matters here
+  // a link turning in place against the fluid's resisting torque: P = −T ω > 0
+  const double zero = 0.0, tz = -2e-6, spin = 5.0;
+  EXPECT_NEAR(fsi::hydro_sample(&zero, &zero, &tz, &zero, &zero, &spin, 1, kPi).power_hydro_w, 1e-5, 1e-18);
+  EXPECT_THROW(fsi::hydro_sample(&zero, &zero, &tz, &zero, &zero, nullptr, 1, kPi), std::invalid_argument);
 }
 
 TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
@@ -60,7 +96,7 @@ TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
       fy[i] = -c * uy[i];
       fx[i] = (i < N / 2 ? +1.0 : -1.0) * T0 / (N / 2);  // +x is drag for heading −x
     }
-    fr.add(t, fsi::hydro_sample(fx.data(), fy.data(), ux.data(), uy.data(), N, kPi), U);
+    fr.add(t, fsi::hydro_sample(fx.data(), fy.data(), nullptr, ux.data(), uy.data(), nullptr, N, kPi), U);
   }
   const fsi::FroudeResult r = fr.result();
   std::printf("constructed undulator: eta = %.9f (constructed %.9f)\n", r.froude_efficiency, expect);
