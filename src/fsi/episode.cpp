@@ -822,9 +822,11 @@ void EpisodeBatch::sample_wake(Episode& e, int b, double t) {
   w.nx = x1 - w.x0 + 1;
   w.ny = y1 - w.y0 + 1;
   if (w.nx < 3 || w.ny < 3) return;
-  lbm::Fields f = fluid_->fields(b, w);
-  WakeFrame local{fr.snout_x_lu - w.x0, fr.snout_y_lu - w.y0, h};
-  WakeMetrics m = wake_metrics(f.ux.data(), f.uy.data(), f.nx, f.ny, local, win, units_);
+  // summed on the device: only the window's row sums come back, not its velocity field
+  const WakeFrame local{fr.snout_x_lu - w.x0, fr.snout_y_lu - w.y0, h};
+  const lbm::WakeGeometry g = wake_geometry(local, win, w.nx, w.ny, n);
+  const std::vector<double> rows = fluid_->wake_row_sums(b, w, g);
+  const WakeMetrics m = wake_metrics_from_rows(rows.data(), g.rows(), win, units_);
   e.wake->push(t, m);
   if (cfg_.series) {
     e.s_wake_t.push_back(static_cast<float>(t));

@@ -29,6 +29,7 @@
 #include <cstddef>
 
 #include "io/units.h"
+#include "kernels/wake_sums.h"
 
 namespace fsi {
 
@@ -58,5 +59,12 @@ void vorticity_lattice(const float* ux, const float* uy, int nx, int ny, float* 
 
 WakeMetrics wake_metrics(const float* ux_lu_ts, const float* uy_lu_ts, int nx, int ny,
                          const WakeFrame& frame, const WakeWindow& window, const io::Units& units);
+
+// the two halves of wake_metrics, for a field that stays on the device (ibm::FluidBatch::
+// wake_row_sums runs lbm::WakeRowSums there): the window's geometry in the node coordinates of a
+// field of nx × ny nodes (the frame's snout given in the same coordinates), and the metrics
+// from the per-row sums (n_rows × lbm::kWakeSums doubles), added in row order
+lbm::WakeGeometry wake_geometry(const WakeFrame& frame, const WakeWindow& window, int nx, int ny, double resolution_lu);
+WakeMetrics wake_metrics_from_rows(const double* rows, int n_rows, const WakeWindow& window, const io::Units& units);
 
 }  // namespace fsi

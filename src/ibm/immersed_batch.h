@@ -112,6 +112,25 @@ class ImmersedBatch final : public FluidBatch {
     return om;
   }
 
+  std::vector<double> wake_row_sums(int b, lbm::Window w, const lbm::WakeGeometry& g) override {
+    if (w.nx == 0 || w.ny == 0) w = lbm::Window{0, 0, lat_.nx(), lat_.ny()};
+    const auto n = static_cast<std::size_t>(w.nx) * static_cast<std::size_t>(w.ny);
+    if (g.rows() > 0 && (g.i0 < 1 || g.i1 > w.nx - 2 || g.j0 < 1 || g.j1 > w.ny - 2))
+      throw std::invalid_argument("FluidBatch::wake_row_sums: the clip box must lie inside the window's interior");
+    if (wake_u_.size() < n) {  // grown once, reused: the wake is sampled every few steps
+      wake_rho_.resize(n);
+      wake_u_.resize(n);
+      wake_v_.resize(n);
+    }
+    std::vector<double> rows(static_cast<std::size_t>(g.rows()) * lbm::kWakeSums);
+    if (rows.empty()) return rows;
+    lat_.macroscopic_into(b, w, wake_rho_.data(), wake_u_.data(), wake_v_.data());
+    if (wake_rows_.size() < rows.size()) wake_rows_.resize(rows.size());
+    Exec::for_each(g.rows(), lbm::WakeRowSums{wake_u_.data(), wake_v_.data(), w.nx, g, wake_rows_.data()});
+    wake_rows_.download(rows.data(), rows.size());
+    return rows;
+  }
+
   void marker_velocities(std::vector<float>& u, std::vector<float>& v) override { ib_.interpolate(u, v); }
 
   void freeze(int b) override { lat_.freeze(b); }
@@ -139,6 +158,9 @@ class ImmersedBatch final : public FluidBatch {
   std::vector<DomainStatus> status_;
   std::vector<double> forces_;
   bool forced_ = false;  // force() has run since the last advance()
+  // device scratch of wake_row_sums: the window's ρ, u, v and the row sums
+  ts::Buffer<float, Exec> wake_rho_, wake_u_, wake_v_;
+  ts::Buffer<double, Exec> wake_rows_;
 };
 
 }  // namespace ibm

@@ -239,6 +239,15 @@ class Lattice {
     return out;
   }
 
+  // the same for one domain b into device arrays of at least w.nx·w.ny floats each (no
+  // allocation, nothing leaves the device; the window must be inside the domain)
+  void macroscopic_into(int b, Window w, float* rho, float* ux, float* uy) {
+    check_domain(b);
+    if (w.x0 < 0 || w.y0 < 0 || w.nx <= 0 || w.ny <= 0 || w.x0 + w.nx > nx_ || w.y0 + w.ny > ny_)
+      throw std::invalid_argument("Lattice::macroscopic_into: window outside the domain");
+    Exec::for_each(static_cast<index_t>(w.nx) * w.ny, MacroscopicFunctor{view(), b, w.x0, w.y0, w.nx, w.ny, rho, ux, uy});
+  }
+
   // current (post-collision) populations f of the whole batch (unshifted), layout of lbm_d2q9.h
   std::vector<float> populations() const {
     std::vector<store_t> s(cur().size());

@@ -5,7 +5,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <random>
 #include <vector>
+
+#include "ibm/fluid_batch.h"
 
 namespace {
 
@@ -125,6 +128,53 @@ TEST(Wake, CroppedFieldWithShiftedSnoutGivesTheSameMetrics) {
   EXPECT_NEAR(crop.enstrophy_1_s2, full.enstrophy_1_s2, 1e-12 * full.enstrophy_1_s2);
   EXPECT_NEAR(crop.aatv_pos_1_s, full.aatv_pos_1_s, 1e-12 * full.aatv_pos_1_s);
   EXPECT_NEAR(crop.aatv_neg_1_s, full.aatv_neg_1_s, 1e-12 * full.aatv_neg_1_s);
+}
+
+// the episode's path: the wake window's row sums formed by the fluid batch on a sub-window
+// (FluidBatch::wake_row_sums, as on the GPU) give the metrics that wake_metrics gives on the
+// whole field downloaded, for a random flow and a rotated fish
+TEST(Wake, TheFluidBatchSumsOfASubWindowGiveTheWholeFieldsMetrics) {
+  const int nx = 160, ny = 100;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> du(-0.03f, 0.03f);
+  lbm::DomainConfig d;
+  d.nx = nx;
+  d.ny = ny;
+  d.tau = 0.7;
+  d.init.kind = lbm::InitialKind::fields;
+  for (int k = 0; k < nx * ny; ++k) {
+    d.init.rho_field.push_back(1.0f);
+    d.init.ux_field.push_back(du(rng));
+    d.init.uy_field.push_back(du(rng));
+  }
+  lbm::BatchConfig cfg;
+  cfg.domains.push_back(d);
+  auto fluid = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, ibm::FluidOptions{});
+  for (int s = 0; s < 3; ++s) fluid->step();
+  const io::Units units = io::Units::for_resolution(20.0);
+  const fsi::WakeWindow win;
+  const fsi::WakeFrame frame{27.3, 50.2, kPi - 0.15};  // heading rotated from −x
+  const lbm::Fields all = fluid->fields(0);
+  const fsi::WakeMetrics whole = fsi::wake_metrics(all.ux.data(), all.uy.data(), nx, ny, frame, win, units);
+  // holds the rotated window (x 1.5 … 132.2, y −4.3 … 92.8 lu: cut by the bottom wall) and one node
+  // around it, clipped to the domain as EpisodeBatch::sample_wake clips it
+  const lbm::Window w{0, 0, 135, 97};
+  const fsi::WakeFrame local{frame.snout_x_lu - w.x0, frame.snout_y_lu - w.y0, frame.heading_rad};
+  const lbm::WakeGeometry g = fsi::wake_geometry(local, win, w.nx, w.ny, units.resolution_lu);
+  const std::vector<double> rows = fluid->wake_row_sums(0, w, g);
+  const fsi::WakeMetrics sub = fsi::wake_metrics_from_rows(rows.data(), g.rows(), win, units);
+  std::printf("wake of a random flow: %zu nodes (coverage %.3f), WKE %.6e / %.6e m^2/s^2, enstrophy %.6e / %.6e 1/s^2\n",
+              whole.n_nodes, whole.coverage, whole.wke_m2_s2, sub.wke_m2_s2, whole.enstrophy_1_s2, sub.enstrophy_1_s2);
+  EXPECT_GT(whole.n_nodes, 9000u);
+  EXPECT_EQ(sub.n_nodes, whole.n_nodes);
+  EXPECT_NEAR(sub.wke_m2_s2, whole.wke_m2_s2, 1e-12 * whole.wke_m2_s2);
+  EXPECT_NEAR(sub.enstrophy_1_s2, whole.enstrophy_1_s2, 1e-12 * whole.enstrophy_1_s2);
+  EXPECT_NEAR(sub.aatv_pos_1_s, whole.aatv_pos_1_s, 1e-12 * whole.aatv_pos_1_s);
+  EXPECT_NEAR(sub.aatv_neg_1_s, whole.aatv_neg_1_s, 1e-12 * whole.aatv_neg_1_s);
+  // a window that misses the field's interior sums nothing
+  const lbm::WakeGeometry away = fsi::wake_geometry({5000.0, 50.0, kPi}, win, w.nx, w.ny, units.resolution_lu);
+  EXPECT_EQ(away.rows(), 0);
+  EXPECT_TRUE(fluid->wake_row_sums(0, w, away).empty());
 }
 
 TEST(Wake, VorticityFieldMatchesCentralDifferencesAndEdges) {

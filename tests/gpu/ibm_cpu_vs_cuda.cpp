@@ -114,4 +114,58 @@ TEST(IbmGpu, RepeatedForceDependsOnTheMarkersOnly) {
   EXPECT_LE(r.fields, 1e-5);
 }
 
+// the wake metrics' row sums formed on the device (FluidBatch::wake_row_sums, kernels/
+// wake_sums.h) against the same sums on the CPU backend, and against the host functor run on
+// the velocity field the GPU hands out: a rotated window in an offset sub-window of each domain
+TEST(IbmGpu, WakeRowSumsOnTheDeviceMatchTheCpu) {
+  if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
+  const int nb = 3, nx = 96, ny = 64;
+  std::mt19937 rng(77);
+  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
+  ibm::FluidOptions fo;
+  auto cpu = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
+  auto gpu = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
+  for (int s = 0; s < 5; ++s) {
+    cpu->step();
+    gpu->step();
+  }
+  const lbm::Window w{7, 5, 80, 50};
+  lbm::WakeGeometry g;
+  g.sx = 20.3;  // snout in the window's node coordinates
+  g.sy = 24.6;
+  const double h = 3.14159265358979323846 + 0.4;  // heading, rotated from −x
+  g.tx = -std::cos(h);
+  g.ty = -std::sin(h);
+  g.nx = -g.ty;
+  g.ny = g.tx;
+  g.length_lu = 10.0;
+  g.i0 = 1; g.i1 = w.nx - 2; g.j0 = 1; g.j1 = w.ny - 2;
+  double worst = 0.0, worst_host = 0.0, nodes = 0.0;
+  for (int b = 0; b < nb; ++b) {
+    const std::vector<double> rc = cpu->wake_row_sums(b, w, g), rg = gpu->wake_row_sums(b, w, g);
+    ASSERT_EQ(rc.size(), static_cast<std::size_t>(g.rows()) * lbm::kWakeSums);
+    ASSERT_EQ(rg.size(), rc.size());
+    const lbm::Fields f = gpu->fields(b, w);
+    std::vector<double> rh(rc.size());
+    ts::CpuExec::for_each(g.rows(), lbm::WakeRowSums{f.ux.data(), f.uy.data(), f.nx, g, rh.data()});
+    double tc[lbm::kWakeSums] = {}, tg[lbm::kWakeSums] = {}, th[lbm::kWakeSums] = {};
+    for (std::size_t k = 0; k < rc.size(); ++k) {
+      tc[k % lbm::kWakeSums] += rc[k];
+      tg[k % lbm::kWakeSums] += rg[k];
+      th[k % lbm::kWakeSums] += rh[k];
+    }
+    EXPECT_EQ(tc[0], tg[0]) << "the window's node count must be the same on both backends";
+    nodes += tg[0];
+    for (int k = 1; k < lbm::kWakeSums; ++k) {
+      worst = std::max(worst, std::abs(tg[k] - tc[k]) / std::abs(tc[k]));
+      worst_host = std::max(worst_host, std::abs(tg[k] - th[k]) / std::abs(th[k]));
+    }
+  }
+  std::printf("[wake row sums] %.0f window nodes: max relative difference cuda vs cpu %.3g, device vs host functor %.3g\n",
+              nodes, worst, worst_host);
+  EXPECT_GT(nodes, 500.0);
+  EXPECT_LE(worst, 1e-4);
+  EXPECT_LE(worst_host, 1e-12);
+}
+
 }  // namespace
