@@ -6,9 +6,10 @@
 // arclength (so the rounded snout, where w(s) rises steeply, gets as many markers as its length
 // needs), the snout tip and the tail tip carry one marker each, and where the body is thinner
 // than `collapse_width_lu` the two flanks merge into one row of midline markers (two markers
-// closer than the delta-kernel width would force the same nodes twice). When the body bends, the
-// convex flank stretches by at most (1 + κ w); with spacing 0.8 lu on the straight body the
-// spacing stays ≤ 1 lu for curvature radii ≥ 4 w_max (COUPLING.md).
+// closer than the delta-kernel width would force the same nodes twice). The markers ride rigidly
+// on their links, so when the body bends the convex flank opens at each joint by the chord
+// 2 w sin(θ/2) (θ the joint angle): the spacing exceeds 1 lu where w θ > 0.2 lu, e.g. ≈ 1.6 lu at
+// the calibrated trout's caudal joints (28–30°) at 100 lu/L (COUPLING.md, a known limit).
 //
 // Example:
 //   auto layout = fsi::make_marker_layout(half_width_m, link_edges_m, units.dx_m(), 0.8);
