@@ -86,6 +86,25 @@ struct MacroscopicFunctor {
   }
 };
 
+// copy the populations of domain b from src to dst (both of the batch's layout): when a domain
+// is frozen its state is copied into the other buffer of the pair once, so that the frozen
+// domain reads the same state whichever buffer is current (the step no longer writes it, and the
+// buffers swap every step)
+struct CopyDomainFunctor {
+  const store_t* src;
+  store_t* dst;
+  int b, nx, ny;
+
+  TS_HD void operator()(index_t i) const {
+    const int y = static_cast<int>(i / nx), x = static_cast<int>(i - static_cast<index_t>(y) * nx);
+#pragma unroll
+    for (int q = 0; q < Q; ++q) {
+      const index_t k = pop_index(b, q, x, y, nx, ny);
+      dst[k] = src[k];
+    }
+  }
+};
+
 // flag[b] = 1 where a node of domain b has a non-finite density or velocity, or |u| above the
 // limit (from the stored post-collision populations: a check, not an output)
 struct DivergenceFunctor {

@@ -208,8 +208,13 @@ class Lattice {
       }
     return diverged;
   }
+  // stop (or resume) advancing domain b. Its current state is copied into the other buffer
+  // once, so that the frozen domain keeps it: the step swaps the buffers and does not write a
+  // frozen domain, which would otherwise alternate between its last two states
   void freeze(int b, bool on = true) {
     check_domain(b);
+    if (on && !params_host_[b].frozen)
+      Exec::for_each(static_cast<index_t>(nx_) * ny_, CopyDomainFunctor{cur().data(), nxt().data(), b, nx_, ny_});
     params_host_[b].frozen = on ? 1 : 0;
     dirty_ = true;
   }

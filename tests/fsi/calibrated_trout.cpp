@@ -121,25 +121,27 @@ TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
 TEST(CalibratedTrout, ASwimmerReachingTheLeftWallEndsAsHitWallAndItsDomainStops) {
   // SPEC §6: an episode ends when the snout reaches the left wall. The calibrated trout (the
   // configuration of the test above, which advances 0.073 L in 2 cycles) starts with its snout
-  // 0.03 L outside the wall margin (wall_margin_l 0.2 L); a passive fish shares the batch. The
-  // swimmer must end as hit_wall within 0.75 s (measured: at 0.64 s), with a message naming the wall; its domain is
+  // 0.01 L outside the wall margin (wall_margin_l 0.2 L); a passive fish shares the batch. The
+  // swimmer must end as hit_wall within 0.5 s, with a message naming the wall; its domain is
   // then frozen (its fields do not change any more) while the other episode runs to the end, ok.
-  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(0.75));
+  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(0.5));
   c.fluid_depth_m.reset();
   c.coupling = fsi::Coupling::implicit;
-  c.snout_x_l = c.wall_margin_l + 0.03;
+  c.snout_x_l = c.wall_margin_l + 0.01;
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(fsi_test::trout(c, calibrated_model()));
   bodies.push_back(fsi_test::trout(c, calibrated_model()));
   fsi::EpisodeDrive swim{muscle::parse_mode("60-41-220")}, rest = swim;
   rest.passive = true;
   fsi::EpisodeBatch batch(c, std::move(bodies), {swim, rest});
-  std::vector<float> ux_at_end;
+  // the density: the velocity of fields() includes half the IB force of the latest forcing, which
+  // is still evaluated (on the frozen state) for the ended domain's last markers
+  std::vector<float> rho_at_end;
   double t_end = -1.0;
   while (batch.step()) {
     if (t_end < 0.0 && !batch.running(0)) {
       t_end = batch.time_s();
-      ux_at_end = batch.fluid().fields(0).ux;
+      rho_at_end = batch.fluid().fields(0).rho;
     }
   }
   const auto r = batch.results();
@@ -148,14 +150,14 @@ TEST(CalibratedTrout, ASwimmerReachingTheLeftWallEndsAsHitWallAndItsDomainStops)
   EXPECT_EQ(r[0].status, sweep::Status::hit_wall) << r[0].message;
   EXPECT_NE(r[0].message.find("the body reached a wall"), std::string::npos) << r[0].message;
   EXPECT_GT(t_end, 0.0);
-  EXPECT_LT(t_end, 0.75);
+  EXPECT_LT(t_end, 0.5);
   EXPECT_EQ(r[1].status, sweep::Status::ok) << r[1].message;
-  EXPECT_NEAR(r[1].simulated_s, 0.75, 1e-9);
-  ASSERT_FALSE(ux_at_end.empty());
-  const std::vector<float> ux_now = batch.fluid().fields(0).ux;
-  ASSERT_EQ(ux_now.size(), ux_at_end.size());
+  EXPECT_NEAR(r[1].simulated_s, 0.5, 1e-9);
+  ASSERT_FALSE(rho_at_end.empty());
+  const std::vector<float> rho_now = batch.fluid().fields(0).rho;
+  ASSERT_EQ(rho_now.size(), rho_at_end.size());
   std::size_t changed = 0;
-  for (std::size_t k = 0; k < ux_now.size(); ++k) changed += ux_now[k] != ux_at_end[k];
+  for (std::size_t k = 0; k < rho_now.size(); ++k) changed += rho_now[k] != rho_at_end[k];
   EXPECT_EQ(changed, 0u) << "the ended episode's fluid was still advanced";
 }
 

@@ -151,3 +151,27 @@ TEST(LbmCpuVsCuda, DivergenceIsDetectedOnTheDevice) {
   EXPECT_EQ(diverged, std::vector<int>{2});
   EXPECT_TRUE(gpu->frozen(2));
 }
+
+// the host's freeze on the device: the frozen domain keeps its state after an odd number of
+// steps (the buffers swap every step), the same as on the CPU
+TEST(LbmCpuVsCuda, AFrozenDomainKeepsItsStateOnTheDevice) {
+  if (cuda_device_count() == 0) GTEST_SKIP() << "no CUDA device";
+  const BatchConfig c = mixed_batch();
+  auto gpu = make_solver(Backend::cuda, c);
+  gpu->step(11);
+  const std::vector<float> f0 = gpu->populations();
+  gpu->freeze(1, true);
+  gpu->step(3);
+  const std::vector<float> f1 = gpu->populations();
+  const std::size_t per = f0.size() / c.domains.size();
+  std::size_t changed = 0, moved = 0;
+  for (std::size_t k = 0; k < per; ++k) {
+    changed += f1[per + k] != f0[per + k];
+    moved += f1[k] != f0[k];
+  }
+  std::printf("frozen domain on the device: %zu of %zu populations changed after 3 steps (domain 0: %zu)\n", changed, per,
+              moved);
+  EXPECT_EQ(changed, 0u);
+  EXPECT_GT(moved, 0u);
+}
+

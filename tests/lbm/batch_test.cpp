@@ -97,3 +97,29 @@ TEST(Batch, DivergedDomainIsFrozenOthersGoOn) {
     EXPECT_EQ(std::memcmp(fa.data(), fb.data() + b * per, per * sizeof(float)), 0) << "domain " << b;
   }
 }
+
+// a domain frozen by the host keeps its state exactly, after an odd and an even number of
+// further steps (the step swaps the two population buffers and does not write a frozen
+// domain: before the freeze copied its state into the other buffer, it alternated between its
+// last two states), and is resumed from that state
+TEST(Batch, AFrozenDomainKeepsItsStateWhileTheOthersGoOn) {
+  CpuLattice batch(BatchConfig{{channel_mrt(), inlet_bgk(), cavity_mrt()}});
+  batch.step(37);
+  const std::size_t per = static_cast<std::size_t>(Q) * kNx * kNy;
+  const std::vector<float> f0 = batch.populations();
+  batch.freeze(1);
+  for (int n : {1, 2, 3}) {
+    batch.step(n);
+    const std::vector<float> f = batch.populations();
+    EXPECT_EQ(std::memcmp(f.data() + per, f0.data() + per, per * sizeof(float)), 0) << "after " << n << " more steps";
+    EXPECT_NE(std::memcmp(f.data(), f0.data(), per * sizeof(float)), 0) << "domain 0 must go on";
+  }
+  // resumed, the frozen domain continues from the state it was frozen in: 37 steps before the
+  // freeze and 5 after the resume are 42 steps of the domain alone
+  batch.freeze(1, false);
+  batch.step(5);
+  CpuLattice alone(BatchConfig{{inlet_bgk()}});
+  alone.step(37 + 5);
+  const std::vector<float> fa = alone.populations(), fb = batch.populations();
+  EXPECT_EQ(std::memcmp(fa.data(), fb.data() + per, per * sizeof(float)), 0);
+}
