@@ -76,6 +76,51 @@ TEST(Coupling, BodyLoadsAreMinusTheIbForcePlusInnerFluidInertia) {
   }
 }
 
+TEST(Coupling, TheRelaxedLoadsGiveTheBodyTheFluidsImpulseLateByOneFilterLag) {
+  // The explicit coupling gives the body the relaxed loads L_n = ω F_n + (1 − ω) L_{n−1}
+  // (L_0 = 0) instead of the fluid's F_n. Summed over the steps this is exact:
+  //   Σ_{n≤N} F_n = Σ_{n≤N} L_n + L_N (1 − ω)/ω,
+  // so the impulse the body receives is the fluid's up to the part still in the filter, which
+  // the body gets later (COUPLING.md: unit gain at zero frequency). Per link and component,
+  // with the default weight ω = 0.3, over 40 steps of the muscle-driven fish on SPEC's slab.
+  auto c = coarse(0.1);
+  std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
+  bodies.push_back(trout(c));
+  fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
+  const double w = batch.load_relaxation(0);
+  ASSERT_NEAR(w, 0.3, 1e-12);
+  const int nl = batch.body(0).links();
+  std::vector<double> sum_f(3 * nl, 0.0), sum_l(3 * nl, 0.0);
+  for (int n = 0; n < 40; ++n) {
+    ASSERT_TRUE(batch.step());
+    const fsi::LinkLoadsSI& f = batch.last_fluid_loads(0);
+    const fsi::LinkLoadsSI& l = batch.last_loads(0);
+    for (int i = 0; i < nl; ++i) {
+      sum_f[3 * i] += f.fx_n[i];
+      sum_f[3 * i + 1] += f.fy_n[i];
+      sum_f[3 * i + 2] += f.tz_nm[i];
+      sum_l[3 * i] += l.fx_n[i];
+      sum_l[3 * i + 1] += l.fy_n[i];
+      sum_l[3 * i + 2] += l.tz_nm[i];
+    }
+  }
+  const fsi::LinkLoadsSI& last = batch.last_loads(0);
+  double worst = 0.0, scale = 0.0, lag = 0.0;
+  for (int i = 0; i < nl; ++i) {
+    const double pending[3] = {last.fx_n[i], last.fy_n[i], last.tz_nm[i]};
+    for (int k = 0; k < 3; ++k) {
+      const double expect = sum_l[3 * i + k] + pending[k] * (1.0 - w) / w;
+      worst = std::max(worst, std::abs(sum_f[3 * i + k] - expect));
+      scale = std::max(scale, std::abs(sum_f[3 * i + k]));
+      lag = std::max(lag, std::abs(sum_f[3 * i + k] - sum_l[3 * i + k]));
+    }
+  }
+  std::printf("relaxed loads over 40 steps: max |sum F| %.3e, max |sum F - sum L| %.3e (the filter's content), "
+              "residual of the identity %.3e\n", scale, lag, worst);
+  EXPECT_GT(lag, 1e-3 * scale);  // the filter holds a noticeable part: the test is not vacuous
+  EXPECT_LT(worst, 1e-12 * scale);
+}
+
 TEST(Coupling, IbForceOnFluidIsTheFluidMomentumRate) {
   // Newton's third law through the fluid: the impulse the IB gives the fluid, J_n = Σ_{k≤n}
   // F_IB,k Δt, is the change of the fluid's total momentum Σ ρu while the pressure waves have
