@@ -14,7 +14,7 @@
 //
 // Example (host, a whole field):
 //   lbm::WakeRowSums f{ux, uy, nx, geometry, rows.data()};
-//   ts::CpuExec::for_each(geometry.j1 - geometry.j0 + 1, f);
+//   ts::CpuExec::for_each(geometry.rows(), f);
 #pragma once
 
 #include <cmath>
@@ -32,6 +32,17 @@ struct WakeGeometry {
   double eps = 1e-9;
   int i0 = 1, i1 = 0, j0 = 1, j1 = 0;  // clip box, inclusive; empty when i1 < i0 or j1 < j0
   int rows() const { return j1 >= j0 && i1 >= i0 ? j1 - j0 + 1 : 0; }
+  // the same window in the coordinates of a field whose node (0, 0) is node (x0, y0) here
+  WakeGeometry in_field_at(int x0, int y0) const {
+    WakeGeometry g = *this;
+    g.sx -= x0;
+    g.sy -= y0;
+    g.i0 -= x0;
+    g.i1 -= x0;
+    g.j0 -= y0;
+    g.j1 -= y0;
+    return g;
+  }
 };
 
 constexpr int kWakeSums = 5;

@@ -801,31 +801,13 @@ void EpisodeBatch::sample_wake(Episode& e, int b, double t) {
   double sx, sy, su, sv;
   e.body->outline_point(0.0, 0.0, sx, sy, su, sv);
   const double h = e.body->heading_rad();
-  WakeFrame fr{sx / units_.dx_m(), sy / units_.dx_m(), h};
-  WakeWindow win;
-  // the lattice bounding box of the (rotated) window, one node wider for the central differences
-  const double ex = -std::cos(h), ey = -std::sin(h);  // x_f: tailward
-  const double nx_ = -ey, ny_ = ex;                   // y_f = ẑ × x_f
-  double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
-  for (double a : {win.x_min_l, win.x_max_l})
-    for (double c : {win.y_min_l, win.y_max_l}) {
-      double px = fr.snout_x_lu + n * (a * ex + c * nx_);
-      double py = fr.snout_y_lu + n * (a * ey + c * ny_);
-      xmin = std::min(xmin, px); xmax = std::max(xmax, px);
-      ymin = std::min(ymin, py); ymax = std::max(ymax, py);
-    }
-  lbm::Window w;
-  w.x0 = std::max(0, static_cast<int>(std::floor(xmin)) - 1);
-  w.y0 = std::max(0, static_cast<int>(std::floor(ymin)) - 1);
-  const int x1 = std::min(cfg_.nx() - 1, static_cast<int>(std::ceil(xmax)) + 1);
-  const int y1 = std::min(cfg_.ny() - 1, static_cast<int>(std::ceil(ymax)) + 1);
-  w.nx = x1 - w.x0 + 1;
-  w.ny = y1 - w.y0 + 1;
-  if (w.nx < 3 || w.ny < 3) return;
-  // summed on the device: only the window's row sums come back, not its velocity field
-  const WakeFrame local{fr.snout_x_lu - w.x0, fr.snout_y_lu - w.y0, h};
-  const lbm::WakeGeometry g = wake_geometry(local, win, w.nx, w.ny, n);
-  const std::vector<double> rows = fluid_->wake_row_sums(b, w, g);
+  const WakeFrame fr{sx / units_.dx_m(), sy / units_.dx_m(), h};
+  const WakeWindow win;
+  // the window clipped to the domain's interior; summed on the device, and only the row sums
+  // come back, not the velocity field
+  const lbm::WakeGeometry g = wake_geometry(fr, win, cfg_.nx(), cfg_.ny(), n);
+  if (g.rows() == 0) return;
+  const std::vector<double> rows = fluid_->wake_row_sums(b, g);
   const WakeMetrics m = wake_metrics_from_rows(rows.data(), g.rows(), win, units_);
   e.wake->push(t, m);
   if (cfg_.series) {

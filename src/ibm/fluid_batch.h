@@ -112,10 +112,11 @@ class FluidBatch {
   // vorticity ω = ∂v/∂x − ∂u/∂y [1/ts] of domain b in a window (central differences, one-sided
   // at the domain's edges), row-major
   virtual std::vector<float> vorticity(int b, lbm::Window w = {}) = 0;
-  // the per-row sums of the wake metrics (kernels/wake_sums.h) of domain b over the window w,
-  // for geometry g given in the window's node coordinates: the velocity is formed and summed on
-  // the device, and only g.rows() × lbm::kWakeSums doubles come back (fsi::wake_metrics_from_rows)
-  virtual std::vector<double> wake_row_sums(int b, lbm::Window w, const lbm::WakeGeometry& g) = 0;
+  // the per-row sums of the wake metrics (kernels/wake_sums.h) of domain b for geometry g in
+  // the domain's node coordinates (fsi::wake_geometry clips it to the interior): the velocity of
+  // the clip box and one node around it is formed and summed on the device, and only
+  // g.rows() × lbm::kWakeSums doubles come back (fsi::wake_metrics_from_rows)
+  virtual std::vector<double> wake_row_sums(int b, const lbm::WakeGeometry& g) = 0;
   // velocity interpolated at the markers with the IB kernel after the last forcing (B*M, b*M + j)
   virtual void marker_velocities(std::vector<float>& u, std::vector<float>& v) = 0;
 

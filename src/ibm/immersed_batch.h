@@ -112,21 +112,23 @@ class ImmersedBatch final : public FluidBatch {
     return om;
   }
 
-  std::vector<double> wake_row_sums(int b, lbm::Window w, const lbm::WakeGeometry& g) override {
-    if (w.nx == 0 || w.ny == 0) w = lbm::Window{0, 0, lat_.nx(), lat_.ny()};
+  std::vector<double> wake_row_sums(int b, const lbm::WakeGeometry& g) override {
+    std::vector<double> rows(static_cast<std::size_t>(g.rows()) * lbm::kWakeSums);
+    if (rows.empty()) return rows;
+    if (g.i0 < 1 || g.i1 > lat_.nx() - 2 || g.j0 < 1 || g.j1 > lat_.ny() - 2)
+      throw std::invalid_argument("FluidBatch::wake_row_sums: the clip box must lie inside the domain's interior");
+    // the clip box and one node around it: all that the central differences read
+    const lbm::Window w{g.i0 - 1, g.j0 - 1, g.i1 - g.i0 + 3, g.j1 - g.j0 + 3};
     const auto n = static_cast<std::size_t>(w.nx) * static_cast<std::size_t>(w.ny);
-    if (g.rows() > 0 && (g.i0 < 1 || g.i1 > w.nx - 2 || g.j0 < 1 || g.j1 > w.ny - 2))
-      throw std::invalid_argument("FluidBatch::wake_row_sums: the clip box must lie inside the window's interior");
     if (wake_u_.size() < n) {  // grown once, reused: the wake is sampled every few steps
       wake_rho_.resize(n);
       wake_u_.resize(n);
       wake_v_.resize(n);
     }
-    std::vector<double> rows(static_cast<std::size_t>(g.rows()) * lbm::kWakeSums);
-    if (rows.empty()) return rows;
     lat_.macroscopic_into(b, w, wake_rho_.data(), wake_u_.data(), wake_v_.data());
     if (wake_rows_.size() < rows.size()) wake_rows_.resize(rows.size());
-    Exec::for_each(g.rows(), lbm::WakeRowSums{wake_u_.data(), wake_v_.data(), w.nx, g, wake_rows_.data()});
+    Exec::for_each(g.rows(),
+                   lbm::WakeRowSums{wake_u_.data(), wake_v_.data(), w.nx, g.in_field_at(w.x0, w.y0), wake_rows_.data()});
     wake_rows_.download(rows.data(), rows.size());
     return rows;
   }

@@ -130,10 +130,11 @@ TEST(Wake, CroppedFieldWithShiftedSnoutGivesTheSameMetrics) {
   EXPECT_NEAR(crop.aatv_neg_1_s, full.aatv_neg_1_s, 1e-12 * full.aatv_neg_1_s);
 }
 
-// the episode's path: the wake window's row sums formed by the fluid batch on a sub-window
-// (FluidBatch::wake_row_sums, as on the GPU) give the metrics that wake_metrics gives on the
-// whole field downloaded, for a random flow and a rotated fish
-TEST(Wake, TheFluidBatchSumsOfASubWindowGiveTheWholeFieldsMetrics) {
+// the episode's path: the wake window's row sums formed by the fluid batch (FluidBatch::
+// wake_row_sums, as on the GPU: on its clip box and one node around it, away from the domain's
+// origin) give the metrics that wake_metrics gives on the whole field downloaded, for a random
+// flow and a rotated fish whose window the top wall cuts
+TEST(Wake, TheFluidBatchSumsOfItsClipBoxGiveTheWholeFieldsMetrics) {
   const int nx = 160, ny = 100;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> du(-0.03f, 0.03f);
@@ -153,15 +154,16 @@ TEST(Wake, TheFluidBatchSumsOfASubWindowGiveTheWholeFieldsMetrics) {
   for (int s = 0; s < 3; ++s) fluid->step();
   const io::Units units = io::Units::for_resolution(20.0);
   const fsi::WakeWindow win;
-  const fsi::WakeFrame frame{27.3, 50.2, kPi - 0.15};  // heading rotated from −x
+  // heading rotated from −x: the window spans x 11.5 … 142.2, y 3.7 … 100.8 lu, so the clip box
+  // starts at node (11, 3) and the top wall cuts it
+  const fsi::WakeFrame frame{37.3, 58.2, kPi - 0.15};
   const lbm::Fields all = fluid->fields(0);
   const fsi::WakeMetrics whole = fsi::wake_metrics(all.ux.data(), all.uy.data(), nx, ny, frame, win, units);
-  // holds the rotated window (x 1.5 … 132.2, y −4.3 … 92.8 lu: cut by the bottom wall) and one node
-  // around it, clipped to the domain as EpisodeBatch::sample_wake clips it
-  const lbm::Window w{0, 0, 135, 97};
-  const fsi::WakeFrame local{frame.snout_x_lu - w.x0, frame.snout_y_lu - w.y0, frame.heading_rad};
-  const lbm::WakeGeometry g = fsi::wake_geometry(local, win, w.nx, w.ny, units.resolution_lu);
-  const std::vector<double> rows = fluid->wake_row_sums(0, w, g);
+  const lbm::WakeGeometry g = fsi::wake_geometry(frame, win, nx, ny, units.resolution_lu);
+  EXPECT_EQ(g.i0, 11);
+  EXPECT_EQ(g.j0, 3);
+  EXPECT_EQ(g.j1, ny - 2);
+  const std::vector<double> rows = fluid->wake_row_sums(0, g);
   const fsi::WakeMetrics sub = fsi::wake_metrics_from_rows(rows.data(), g.rows(), win, units);
   std::printf("wake of a random flow: %zu nodes (coverage %.3f), WKE %.6e / %.6e m^2/s^2, enstrophy %.6e / %.6e 1/s^2\n",
               whole.n_nodes, whole.coverage, whole.wke_m2_s2, sub.wke_m2_s2, whole.enstrophy_1_s2, sub.enstrophy_1_s2);
@@ -172,9 +174,9 @@ TEST(Wake, TheFluidBatchSumsOfASubWindowGiveTheWholeFieldsMetrics) {
   EXPECT_NEAR(sub.aatv_pos_1_s, whole.aatv_pos_1_s, 1e-12 * whole.aatv_pos_1_s);
   EXPECT_NEAR(sub.aatv_neg_1_s, whole.aatv_neg_1_s, 1e-12 * whole.aatv_neg_1_s);
   // a window that misses the field's interior sums nothing
-  const lbm::WakeGeometry away = fsi::wake_geometry({5000.0, 50.0, kPi}, win, w.nx, w.ny, units.resolution_lu);
+  const lbm::WakeGeometry away = fsi::wake_geometry({5000.0, 50.0, kPi}, win, nx, ny, units.resolution_lu);
   EXPECT_EQ(away.rows(), 0);
-  EXPECT_TRUE(fluid->wake_row_sums(0, w, away).empty());
+  EXPECT_TRUE(fluid->wake_row_sums(0, away).empty());
 }
 
 TEST(Wake, VorticityFieldMatchesCentralDifferencesAndEdges) {

@@ -116,7 +116,7 @@ TEST(IbmGpu, RepeatedForceDependsOnTheMarkersOnly) {
 
 // the wake metrics' row sums formed on the device (FluidBatch::wake_row_sums, kernels/
 // wake_sums.h) against the same sums on the CPU backend, and against the host functor run on
-// the velocity field the GPU hands out: a rotated window in an offset sub-window of each domain
+// the velocity field the GPU hands out: a rotated window whose clip box is offset in each domain
 TEST(IbmGpu, WakeRowSumsOnTheDeviceMatchTheCpu) {
   if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
   const int nb = 3, nx = 96, ny = 64;
@@ -129,23 +129,22 @@ TEST(IbmGpu, WakeRowSumsOnTheDeviceMatchTheCpu) {
     cpu->step();
     gpu->step();
   }
-  const lbm::Window w{7, 5, 80, 50};
   lbm::WakeGeometry g;
-  g.sx = 20.3;  // snout in the window's node coordinates
-  g.sy = 24.6;
+  g.sx = 27.3;  // snout, node coordinates of the domain
+  g.sy = 29.6;
   const double h = 3.14159265358979323846 + 0.4;  // heading, rotated from −x
   g.tx = -std::cos(h);
   g.ty = -std::sin(h);
   g.nx = -g.ty;
   g.ny = g.tx;
   g.length_lu = 10.0;
-  g.i0 = 1; g.i1 = w.nx - 2; g.j0 = 1; g.j1 = w.ny - 2;
+  g.i0 = 8; g.i1 = 85; g.j0 = 6; g.j1 = 53;  // clip box: the device forms u on nodes 7 … 86 × 5 … 54
   double worst = 0.0, worst_host = 0.0, nodes = 0.0;
   for (int b = 0; b < nb; ++b) {
-    const std::vector<double> rc = cpu->wake_row_sums(b, w, g), rg = gpu->wake_row_sums(b, w, g);
+    const std::vector<double> rc = cpu->wake_row_sums(b, g), rg = gpu->wake_row_sums(b, g);
     ASSERT_EQ(rc.size(), static_cast<std::size_t>(g.rows()) * lbm::kWakeSums);
     ASSERT_EQ(rg.size(), rc.size());
-    const lbm::Fields f = gpu->fields(b, w);
+    const lbm::Fields f = gpu->fields(b);
     std::vector<double> rh(rc.size());
     ts::CpuExec::for_each(g.rows(), lbm::WakeRowSums{f.ux.data(), f.uy.data(), f.nx, g, rh.data()});
     double tc[lbm::kWakeSums] = {}, tg[lbm::kWakeSums] = {}, th[lbm::kWakeSums] = {};
