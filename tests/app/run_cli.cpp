@@ -149,13 +149,16 @@ TEST(RunCli, StatusWorksOnAPartialRun) {
   EXPECT_NE(s.text.find("to go (rerun the same command to continue)"), std::string::npos) << s.text;
 }
 
+// a 4-step episode of 60-41-220 at 20 lu/L on the CPU, for the tests of the command's options
+const std::string kTinySimulate = kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01";
+
 TEST(SimulateCli, BadEpisodeOrModelSettingNamesTheOptionAndThePointer) {
-  auto r = sh(kBin + " simulate --mode 60-41-220 --resolution 20 --duration 0.01 --backend cpu --episode '{\"smagorinsky\": 0.1}'");
+  auto r = sh(kTinySimulate + " --episode '{\"smagorinsky\": 0.1}'");
   EXPECT_EQ(r.rc, 1) << r.text;
   EXPECT_NE(r.text.find("troutsweep simulate: error: --episode (with the flags): /smagorinsky: unknown key"),
             std::string::npos) << r.text;
   EXPECT_NE(r.text.find("did you mean \"smagorinsky_c\""), std::string::npos) << r.text;
-  r = sh(kBin + " simulate --mode 60-41-220 --resolution 20 --duration 0.01 --backend cpu --model '{\"muscles\": {\"stress_pa\": -1}}'");
+  r = sh(kTinySimulate + " --model '{\"muscles\": {\"stress_pa\": -1}}'");
   EXPECT_EQ(r.rc, 1) << r.text;
   EXPECT_NE(r.text.find("--model: /muscles/stress_pa: expected a number > 0"), std::string::npos) << r.text;
 }
@@ -179,7 +182,7 @@ TEST(SimulateCli, EpisodeDurationAndResolutionHoldUnlessAFlagGivesThem) {
 // and replaced with --overwrite
 TEST(SimulateCli, AnExistingOutFileIsKeptUnlessOverwriteIsGiven) {
   const std::string d = temp_dir("simulate_out");
-  const std::string base = kBin + " simulate --mode 60-41-220 --backend cpu --quiet --resolution 20 --duration 0.01 --out " + d + "/a.h5";
+  const std::string base = kTinySimulate + " --quiet --out " + d + "/a.h5";
   ASSERT_EQ(sh(base).rc, 0);
   const auto size0 = std::filesystem::file_size(d + "/a.h5");
   auto r = sh(base);
@@ -206,14 +209,14 @@ TEST(SimulateCli, ThePrescribedFlagWinsOverTheEpisodeDocument) {
 TEST(SimulateCli, ASettingFromAFileIsNamedWithTheFile) {
   const std::string d = temp_dir("simulate_files");
   const std::string ep = write(d + "/episode.json", "  {\"smagorinsky\": 0.1}");  // leading blanks: still a file
-  auto r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --episode " + ep);
+  auto r = sh(kTinySimulate + " --episode " + ep);
   EXPECT_EQ(r.rc, 1) << r.text;
   EXPECT_NE(r.text.find("--episode file " + ep + " (with the flags): /smagorinsky: unknown key"), std::string::npos) << r.text;
   const std::string bad = write(d + "/model.json", "{\"muscles\": ");
-  r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --model " + bad);
+  r = sh(kTinySimulate + " --model " + bad);
   EXPECT_EQ(r.rc, 1) << r.text;
   EXPECT_NE(r.text.find("--model file " + bad + ": not valid JSON"), std::string::npos) << r.text;
-  r = sh(kBin + " simulate --mode 60-41-220 --backend cpu --resolution 20 --duration 0.01 --model " + d + "/none.json");
+  r = sh(kTinySimulate + " --model " + d + "/none.json");
   EXPECT_EQ(r.rc, 1) << r.text;
   EXPECT_NE(r.text.find("--model: cannot read file '" + d + "/none.json'"), std::string::npos) << r.text;
 }

@@ -31,11 +31,17 @@ nlohmann::json calibrated_model() {
   return nlohmann::json::parse(in);
 }
 
-fsi::EpisodeResult run_60_41_220(const nlohmann::json& model) {
-  fsi::EpisodeConfig c = fsi_test::coarse(2.0);
-  c.viscosity_m2_s = 1.0e-6;  // water, as the calibration
-  c.fluid_depth_m.reset();    // body_fluid_mass_ratio 1
+// the calibration's episode on the test's domain: neutrally buoyant (body_fluid_mass_ratio 1),
+// strongly coupled
+fsi::EpisodeConfig calibrated_episode(fsi::EpisodeConfig c) {
+  c.fluid_depth_m.reset();
   c.coupling = fsi::Coupling::implicit;
+  return c;
+}
+
+fsi::EpisodeResult run_60_41_220(const nlohmann::json& model) {
+  fsi::EpisodeConfig c = calibrated_episode(fsi_test::coarse(2.0));
+  c.viscosity_m2_s = 1.0e-6;  // water, as the calibration
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(fsi_test::trout(c, model));
   fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("60-41-220")}});
@@ -95,9 +101,7 @@ TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
   // first cycle, the start's asymmetry, then +0.3°, −0.1°, +1.8°). Not covered: from the 4th
   // cycle on the same fish turns steadily at 100 lu/L, +38° in 10 s (+1° at 150 lu/L; a known
   // limit, docs/COUPLING.md "The calibration with the 0.6.0 forcing").
-  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(1.0));
-  c.fluid_depth_m.reset();  // body_fluid_mass_ratio 1
-  c.coupling = fsi::Coupling::implicit;
+  const fsi::EpisodeConfig c = calibrated_episode(fsi_test::at_default_resolution(fsi_test::coarse(1.0)));
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(fsi_test::trout(c, calibrated_model()));
   double x0, y0, u0, v0;
@@ -124,9 +128,7 @@ TEST(CalibratedTrout, ASwimmerReachingTheLeftWallEndsAsHitWallAndItsDomainStops)
   // 0.01 L outside the wall margin (wall_margin_l 0.2 L); a passive fish shares the batch. The
   // swimmer must end as hit_wall within 0.5 s, with a message naming the wall; its domain is
   // then frozen (its fields do not change any more) while the other episode runs to the end, ok.
-  fsi::EpisodeConfig c = fsi_test::at_default_resolution(fsi_test::coarse(0.5));
-  c.fluid_depth_m.reset();
-  c.coupling = fsi::Coupling::implicit;
+  fsi::EpisodeConfig c = calibrated_episode(fsi_test::at_default_resolution(fsi_test::coarse(0.5)));
   c.snout_x_l = c.wall_margin_l + 0.01;
   std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
   bodies.push_back(fsi_test::trout(c, calibrated_model()));
