@@ -316,6 +316,14 @@ Vec2 Trout::point_velocity(double s_m, double side) const {
   const int k = impl_->anat.link_at(s_m);
   return impl_->world_velocity(k, impl_->anat.local_point(k, s_m, side));
 }
+Vec2 Trout::link_point_position(int k, double s_m, double side) const {
+  if (k < 0 || k >= kLinks) throw std::out_of_range("Trout::link_point_position: link " + std::to_string(k) + " not in 0..10");
+  return impl_->world_point(k, impl_->anat.local_point(k, s_m, side));
+}
+Vec2 Trout::link_point_velocity(int k, double s_m, double side) const {
+  if (k < 0 || k >= kLinks) throw std::out_of_range("Trout::link_point_velocity: link " + std::to_string(k) + " not in 0..10");
+  return impl_->world_velocity(k, impl_->anat.local_point(k, s_m, side));
+}
 Vec2 Trout::tail_tip_position() const { return point_position(impl_->anat.length_m, 0.0); }
 
 LinkState Trout::link(int k) const {

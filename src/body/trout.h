@@ -110,6 +110,10 @@ class Trout {
   // outline, −1 left edge, 0 midline), on the link that holds s
   Vec2 point_position(double s_m, double side) const;
   Vec2 point_velocity(double s_m, double side) const;
+  // the same point (s, side) of the straight body carried rigidly by link k, for any s (e.g. the
+  // end of link k at a bent joint, which point_position() takes from the next link)
+  Vec2 link_point_position(int k, double s_m, double side) const;
+  Vec2 link_point_velocity(int k, double s_m, double side) const;
   LinkState link(int k) const;
   Vec2 snout_position() const { return point_position(0.0, 0.0); }
   Vec2 tail_tip_position() const;

@@ -44,6 +44,10 @@ class BodyPort {
 
   virtual void outline_point(double s_m, double side, double& x_m, double& y_m, double& u_m_s,
                              double& v_m_s) const = 0;
+  // the point (s, side) of the straight body carried rigidly by link i, for any s: where a joint
+  // is bent, link i's end and link i + 1's start are two points (outline_point gives the latter)
+  virtual void link_point(int i, double s_m, double side, double& x_m, double& y_m, double& u_m_s,
+                          double& v_m_s) const = 0;
   virtual LinkState link(int i) const = 0;
   virtual void com(double& x_m, double& y_m, double& vx_m_s, double& vy_m_s) const = 0;
   virtual double heading_rad() const = 0;   // direction tail → snout, counter-clockwise from +x

@@ -58,6 +58,7 @@ const std::vector<sweep::MetricSpec>& episode_metrics() {
       {"load_relaxation", "1", "weight of the new fluid loads in the load relaxation (episode load_relaxation, or auto); 1 for the implicit coupling, whose loads are not relaxed"},
       {"coupling_iterations_mean", "1", "fluid answers (IB forcings) per time step: 1 for the explicit coupling, the sub-iterations of the implicit one"},
       {"coupling_unconverged_steps", "1", "implicit coupling: steps whose sub-iterations stopped at coupling_iterations without converging"},
+      {"marker_gap_max_lu", "lu", "largest gap of the IB markers along the bent outline (twice the largest distance from an outline point to the nearest marker), max over the wake samples"},
       {"simulated_s", "s", "simulated time of the episode"},
       {"wall_time_s", "s", "wall-clock time of the batch that ran the episode"},
   };
@@ -108,7 +109,9 @@ struct EpisodeBatch::Episode {
   std::unique_ptr<BodyWaveAccumulator> bwave;  // the bending wave of the joint angles
   std::vector<double> joint_s_m;
   MarkerLayout layout;
-  std::vector<float> mx, my, mu, mv;
+  std::vector<float> mx, my, mu, mv, mds;
+  PlacedMarkers placed;     // the markers of the last place_markers() (SI, weights in lu)
+  double gap_max_lu = 0.0;  // the largest outline gap of the markers so far (outline_gap_lu)
   std::unique_ptr<InternalFluidCorrection> corr;
   std::vector<double> centroid_s_m;
   double omega = 1.0;       // load relaxation weight, the same on every link (load_relaxation.h)
@@ -208,7 +211,8 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
     e.drive = drives[static_cast<std::size_t>(b)];
     auto hw = [&e](double s) { return e.body->half_width_m(s); };
     const auto edges = e.body->link_edges_m();
-    e.layout = make_marker_layout(hw, edges, units_.dx_m(), cfg_.marker_spacing_lu, cfg_.marker_collapse_width_lu);
+    e.layout = make_marker_layout(hw, edges, units_.dx_m(), cfg_.marker_spacing_lu, cfg_.marker_collapse_width_lu,
+                                  cfg_.marker_arc_max_angle_deg);
     max_markers = std::max(max_markers, static_cast<int>(e.layout.markers.size()));
     auto props = internal_fluid_props(hw, edges, units_.rho_kg_m3, units_.depth_m);
     double fluid_mass = 0.0;
@@ -307,10 +311,8 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
       group[static_cast<std::size_t>(m)] = e.layout.markers[static_cast<std::size_t>(m)].group;
     }
     fluid_->set_layout(b, n, ds.data(), group.data(), e.layout.groups);
-    e.mx.resize(static_cast<std::size_t>(n));
-    e.my.resize(static_cast<std::size_t>(n));
-    e.mu.resize(static_cast<std::size_t>(n));
-    e.mv.resize(static_cast<std::size_t>(n));
+    for (auto* v : {&e.mx, &e.my, &e.mu, &e.mv}) v->resize(static_cast<std::size_t>(n));
+    e.mds = ds;
     sample_metrics(e, b, 0.0);
   }
   if (cfg_.coupling == Coupling::implicit) measure_added_inertia();
@@ -437,15 +439,19 @@ void EpisodeBatch::place_markers(Episode& e, int b, bool final) {
   double vmax = 0.0;
   double xmin = 1e300, xmax = -1e300, ymin = 1e300, ymax = -1e300;
   bool finite = true;
+  fsi::place_markers(body, e.layout, e.placed);
+  const PlacedMarkers& p = e.placed;
+  bool weights_changed = false;
   for (std::size_t m = 0; m < e.layout.markers.size(); ++m) {
-    const MarkerSpec& s = e.layout.markers[m];
-    double x, y, u, v;
-    body.outline_point(s.s_m, s.side, x, y, u, v);
-    if (!std::isfinite(x + y + u + v)) finite = false;
+    const double x = p.x[m], y = p.y[m], u = p.u[m], v = p.v[m];
+    if (!std::isfinite(x + y + u + v + p.ds[m])) finite = false;
     e.mx[m] = static_cast<float>(x / dx);
     e.my[m] = static_cast<float>(y / dx);
     e.mu[m] = static_cast<float>(u * vs);
     e.mv[m] = static_cast<float>(v * vs);
+    const float w = static_cast<float>(p.ds[m]);
+    if (w != e.mds[m]) weights_changed = true;
+    e.mds[m] = w;
     vmax = std::max(vmax, std::hypot(u * vs, v * vs));
     xmin = std::min(xmin, x / dx); xmax = std::max(xmax, x / dx);
     ymin = std::min(ymin, y / dx); ymax = std::max(ymax, y / dx);
@@ -475,6 +481,7 @@ void EpisodeBatch::place_markers(Episode& e, int b, bool final) {
     fail(sweep::Status::hit_wall, m.str());
     if (final) return;
   }
+  if (weights_changed) fluid_->set_weights(b, e.mds.data());  // the joint arcs' length follows the angles
   fluid_->set_markers(b, e.mx.data(), e.my.data(), e.mu.data(), e.mv.data());
   e.markers_set = true;
   for (int g = 0; g < body.links(); ++g) {
@@ -563,7 +570,13 @@ bool EpisodeBatch::step() {
   for (int b = 0; b < B; ++b) {
     Episode& e = eps_[static_cast<std::size_t>(b)];
     if (!e.active) continue;
-    if (n_ % cfg_.wake_every_steps == 0) sample_wake(e, b, t1);
+    if (n_ % cfg_.wake_every_steps == 0) {
+      sample_wake(e, b, t1);
+      // the markers' outline gap at this state (the markers the next step starts from)
+      PlacedMarkers now;
+      fsi::place_markers(*e.body, e.layout, now);
+      e.gap_max_lu = std::max(e.gap_max_lu, outline_gap_lu(*e.body, e.layout, now));
+    }
     if (e.snaps && e.snap_every > 0 && n_ % e.snap_every == 0) {
       std::vector<float> w = fluid_->vorticity(b);
       for (auto& v : w) v = static_cast<float>(v / units_.dt_s);
@@ -572,10 +585,8 @@ bool EpisodeBatch::step() {
       for (auto& v : f.ux) v = static_cast<float>(v * vs);
       for (auto& v : f.uy) v = static_cast<float>(v * vs);
       std::vector<std::array<double, 2>> outline;
-      for (std::size_t m = 0; m < e.layout.markers.size(); ++m)
-        if (e.layout.markers[m].side >= 0.0) outline.push_back({e.mx[m] * units_.dx_m(), e.my[m] * units_.dx_m()});
-      for (std::size_t m = e.layout.markers.size(); m-- > 0;)
-        if (e.layout.markers[m].side < 0.0) outline.push_back({e.mx[m] * units_.dx_m(), e.my[m] * units_.dx_m()});
+      for (int m : outline_order(e.layout, e.placed.convex_side))
+        outline.push_back({e.mx[static_cast<std::size_t>(m)] * units_.dx_m(), e.my[static_cast<std::size_t>(m)] * units_.dx_m()});
       if (!outline.empty()) outline.push_back(outline.front());
       e.snaps->write(t1, w.data(), f.ux.data(), f.uy.data(), &outline);
     }
@@ -859,6 +870,7 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
     if (i >= 0) r.metrics[static_cast<std::size_t>(i)] = v;
   };
   set("simulated_s", r.simulated_s);
+  set("marker_gap_max_lu", e.gap_max_lu);
   set("body_fluid_mass_ratio", e.mass_ratio);
   set("fluid_depth_m", units_.depth_m);
   set("load_relaxation", e.omega);

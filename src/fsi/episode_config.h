@@ -107,7 +107,9 @@ struct EpisodeConfig {
   std::optional<bool> ib_warm_start;
   int ib_iterations_used() const { return ib_iterations ? *ib_iterations : (coupling == Coupling::implicit ? 8 : 3); }
   bool ib_warm_start_used() const { return ib_warm_start ? *ib_warm_start : coupling != Coupling::implicit; }
-  double marker_spacing_lu = 0.8;         // on the straight outline; ≤ 1 lu when bent (COUPLING.md)
+  double marker_spacing_lu = 0.8;         // along the outline, straight or bent (marker_layout.h)
+  // joint angle up to which the markers on the convex arcs of the joints keep that spacing
+  double marker_arc_max_angle_deg = 45.0;
   // where the body is thinner than this, its two flanks become one midline row of markers (two
   // rows closer than 1 lu force the same nodes twice); wider collapse makes the tail a plate
   // without inner fluid, whose added mass destabilises the explicit coupling (COUPLING.md)

@@ -1,47 +1,94 @@
-// Where the immersed-boundary markers sit on the trout: points of the body outline named by
-// their arclength s along the midline and their side ∈ [−1, 1] of the local half-width (the body
-// module's outline query convention: +1 and −1 the two flanks, 0 the midline), grouped per link.
+// Where the immersed-boundary markers sit on the trout, and where they are at a given body state.
 //
-// The layout is made once, on the straight body: both flanks are walked by equal steps of outline
-// arclength (so the rounded snout, where w(s) rises steeply, gets as many markers as its length
-// needs), the snout tip and the tail tip carry one marker each, and where the body is thinner
-// than `collapse_width_lu` the two flanks merge into one row of midline markers (two markers
-// closer than the delta-kernel width would force the same nodes twice). The markers ride rigidly
-// on their links, so when the body bends the convex flank opens at each joint by the chord
-// 2 w sin(θ/2) (θ the joint angle): the spacing exceeds 1 lu where w θ > 0.2 lu, e.g. ≈ 1.6 lu at
-// the calibrated trout's caudal joints (28–30°) at 100 lu/L (COUPLING.md, a known limit).
+// The layout is made once, on the straight body. An outline marker is named by its arclength s
+// along the midline and its side ∈ {−1, 0, +1} of the local half-width (the body module's outline
+// query convention: ±1 the two flanks, 0 the midline) and rides rigidly on its link (its group).
+// Each link's stretch of the two flanks is walked by equal steps of outline arclength (so the
+// rounded snout, where w(s) rises steeply, gets as many markers as its length needs), with a
+// marker at both of the link's ends: at a joint the end of one link and the start of the next
+// are the same point while the body is straight (each weighs half a step) and two points a chord
+// 2 w sin(θ/2) apart when the joint is bent by θ. The snout tip and the tail tip carry one marker
+// each; where the body is thinner than `collapse_width_lu` the two flanks merge into one row of
+// midline markers (two markers closer than the delta-kernel width would force the same nodes
+// twice).
+//
+// Joint arcs: the convex flank of a bent joint is the arc of radius w around the joint from the
+// end of one link to the start of the next. Each joint on the two-flank part of the body carries
+// K arc markers, enough that the arc is cut into pieces no longer than the spacing up to a joint
+// angle of `arc_max_angle_deg`; place_markers() puts them on the arc of the side that is convex
+// now, with velocities of the arc's motion and weights w|θ|/K (zero on the straight body). So the
+// outline keeps the marker spacing at any joint angle up to arc_max_angle_deg (test
+// MarkerLayout.TheBentOutlineKeepsItsSpacing); outline_gap_lu() measures it at a body state.
 //
 // Example:
 //   auto layout = fsi::make_marker_layout(half_width_m, link_edges_m, units.dx_m(), 0.8);
-//   for (const auto& m : layout.markers) { ... body.outline_point(m.s_m, m.side) ... }
+//   fsi::PlacedMarkers p;
+//   fsi::place_markers(body, layout, p);   // positions [m], velocities [m/s], weights [lu]
 #pragma once
 
 #include <functional>
 #include <vector>
 
+#include "fsi/body_port.h"
+
 namespace fsi {
 
 struct MarkerSpec {
-  double s_m;     // arclength along the midline from the snout [m]
-  double side;    // −1, 0 or +1: which flank (0: on the midline)
-  int group;      // link index holding s (one marker group per link)
-  double ds_lu;   // outline length this marker stands for [lu] (IB weight)
+  double s_m;        // arclength along the midline from the snout [m]
+  double side;       // −1, 0 or +1: which flank (0: the midline); 0 for an arc marker
+  int group;         // link carrying the marker (one marker group per link)
+  double ds_lu;      // outline length this marker stands for [lu] (IB weight; arc markers: at rest)
+  int joint = -1;    // arc marker of this joint (joint j joins links j and j + 1); −1: outline marker
+  double arc_t = 0;  // arc marker: fraction of the arc from link j's end (0) to link j + 1's start (1)
+};
+
+struct JointArc {
+  int joint = 0;       // joins links joint and joint + 1
+  double s_m = 0;      // its arclength
+  double w_lu = 0;     // half-width there [lu]: the arc's radius
+  int first = 0;       // index of its first arc marker in MarkerLayout::markers
+  int count = 0;       // K arc markers
 };
 
 struct MarkerLayout {
   std::vector<MarkerSpec> markers;
+  std::vector<JointArc> arcs;   // the joints that carry arc markers, snout to tail
   int groups = 0;               // number of links
+  double dx_m = 0.0;            // lattice unit [m]
+  double spacing_lu = 0.0;      // target spacing
   double max_spacing_lu = 0.0;  // largest distance between neighbours on the straight body [lu]
+  double s_midline_m = 0.0;     // where the midline row of the thin tail starts (L: no such row)
 };
 
 // half_width_m(s): the body's half-width at arclength s ∈ [0, L] [m];
 // link_edges_m: n_links + 1 increasing arclengths, from 0 (snout) to L (tail tip) [m];
-// dx_m: one lattice unit [m]; spacing_lu: target marker spacing on the straight outline [lu].
+// dx_m: one lattice unit [m]; spacing_lu: target marker spacing on the outline [lu];
+// arc_max_angle_deg: the joint angle up to which the arc markers keep that spacing (0: none).
 MarkerLayout make_marker_layout(const std::function<double(double)>& half_width_m,
                                 const std::vector<double>& link_edges_m, double dx_m,
-                                double spacing_lu = 0.8, double collapse_width_lu = 1.0);
+                                double spacing_lu = 0.8, double collapse_width_lu = 1.0,
+                                double arc_max_angle_deg = 45.0);
 
 // The link holding arclength s (the last link holds s = L).
 int link_of(const std::vector<double>& link_edges_m, double s_m);
+
+// The markers at the body's present state, world frame: positions [m], velocities [m/s] and IB
+// weights [lu] (the layout's, the arc markers' from the joint angle); convex_side[a] ∈ {−1, +1}
+// is the flank on which arc a lies now (its markers have weight 0 while the joint is straight).
+struct PlacedMarkers {
+  std::vector<double> x, y, u, v, ds;
+  std::vector<int> convex_side;
+};
+void place_markers(const BodyPort& body, const MarkerLayout& layout, PlacedMarkers& out);
+
+// The markers in order around the outline, as a closed polygon: the snout tip, the +1 flank to
+// the tail, the midline row and tail tip, the −1 flank back; each arc's markers on its convex side.
+std::vector<int> outline_order(const MarkerLayout& layout, const std::vector<int>& convex_side);
+
+// The largest gap of the markers along the body's outline at its present state [lu]: twice the
+// largest distance from a point of the outline (the links' flanks outside their neighbours, the
+// convex arcs of the joints, the midline row of the thin tail) to the nearest marker of positive
+// weight. A straight row of markers d apart gives d.
+double outline_gap_lu(const BodyPort& body, const MarkerLayout& layout, const PlacedMarkers& placed);
 
 }  // namespace fsi

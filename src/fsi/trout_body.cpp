@@ -42,6 +42,12 @@ void TroutBody::outline_point(double s_m, double side, double& x, double& y, dou
   x = p.x; y = p.y; u = w.x; v = w.y;
 }
 
+void TroutBody::link_point(int i, double s_m, double side, double& x, double& y, double& u, double& v) const {
+  body::Vec2 p = trout_.link_point_position(i, s_m, side);
+  body::Vec2 w = trout_.link_point_velocity(i, s_m, side);
+  x = p.x; y = p.y; u = w.x; v = w.y;
+}
+
 LinkState TroutBody::link(int i) const {
   body::LinkState l = trout_.link(i);
   return LinkState{l.position_m.x, l.position_m.y, l.velocity_m_s.x, l.velocity_m_s.y, l.angle_rad,

@@ -33,6 +33,7 @@ class TroutBody final : public BodyPort {
   double half_width_m(double s_m) const override;
 
   void outline_point(double s_m, double side, double& x, double& y, double& u, double& v) const override;
+  void link_point(int i, double s_m, double side, double& x, double& y, double& u, double& v) const override;
   LinkState link(int i) const override;
   void com(double& x, double& y, double& vx, double& vy) const override;
   double heading_rad() const override;

@@ -88,6 +88,8 @@ class FluidBatch {
 
   // markers of domain b: count n, arc-length weights ds [lu], group ids in [0, groups)
   virtual void set_layout(int b, int n, const float* ds, const int* group, int groups) = 0;
+  // new arc-length weights [lu] (≥ 0) of the n markers of domain b, keeping its warm-start forces
+  virtual void set_weights(int b, const float* ds) = 0;
   // positions [lu] and wanted velocities [lu/ts] of the n markers of domain b (host arrays)
   virtual void set_markers(int b, const float* x, const float* y, const float* u, const float* v) = 0;
   // point about which the torque of group g of domain b is taken [lu]

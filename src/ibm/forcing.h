@@ -70,6 +70,9 @@ class Forcing {
   // n markers of domain b with arc-length weights ds (lu) and group ids in [0, groups); the
   // group count is the batch's (the largest given). Resets that domain's warm-start forces.
   void set_layout(int b, int n, const float* ds, const int* group, int groups);
+  // new arc-length weights (lu, ≥ 0; 0: the marker spreads nothing) of the n markers of domain b,
+  // keeping its warm-start forces (a body whose outline length changes as it bends)
+  void set_weights(int b, const float* ds);
   // positions (lu) and wanted velocities (lu/ts) of the n markers of domain b; places its box
   void set_markers(int b, const float* x, const float* y, const float* u, const float* v);
   // the point about which the torque of group g of domain b is taken (lu); default (0, 0)

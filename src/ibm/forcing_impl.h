@@ -60,8 +60,8 @@ void Forcing<Exec>::set_layout(int b, int n, const float* ds, const int* group, 
     if (group[j] < 0 || group[j] >= groups)
       throw std::invalid_argument("ibm::Forcing::set_layout: marker " + std::to_string(j) + " has group " +
                                   std::to_string(group[j]) + ", expected 0.." + std::to_string(groups - 1));
-    if (!(ds[j] > 0.0f))
-      throw std::invalid_argument("ibm::Forcing::set_layout: marker " + std::to_string(j) + " has ds <= 0");
+    if (!(ds[j] >= 0.0f) || !std::isfinite(ds[j]))
+      throw std::invalid_argument("ibm::Forcing::set_layout: marker " + std::to_string(j) + " has ds < 0 or not finite");
   }
   if (groups > G_) {
     // grow the per-(b, g) torque points, keeping those already set
@@ -89,6 +89,17 @@ void Forcing<Exec>::set_layout(int b, int n, const float* ds, const int* group, 
   std::vector<float> zero(static_cast<std::size_t>(M_), 0.0f);
   Fx_.upload(zero.data(), M_, off);
   Fy_.upload(zero.data(), M_, off);
+}
+
+template <class Exec>
+void Forcing<Exec>::set_weights(int b, const float* ds) {
+  if (b < 0 || b >= B_) throw std::out_of_range("ibm::Forcing::set_weights: domain " + std::to_string(b));
+  const int n = counts_[b];
+  for (int j = 0; j < n; ++j)
+    if (!(ds[j] >= 0.0f) || !std::isfinite(ds[j]))
+      throw std::invalid_argument("ibm::Forcing::set_weights: marker " + std::to_string(j) + " of domain " +
+                                  std::to_string(b) + " has ds < 0 or not finite");
+  if (n > 0) ds_.upload(ds, n, static_cast<std::size_t>(b) * M_);
 }
 
 template <class Exec>

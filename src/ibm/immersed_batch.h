@@ -51,6 +51,7 @@ class ImmersedBatch final : public FluidBatch {
     ib_.set_layout(b, n, ds, group, groups);
     forces_.assign(static_cast<std::size_t>(lat_.batch_size()) * ib_.groups() * 3, 0.0);
   }
+  void set_weights(int b, const float* ds) override { ib_.set_weights(b, ds); }
   void set_markers(int b, const float* x, const float* y, const float* u, const float* v) override {
     ib_.set_markers(b, x, y, u, v);
     const BoxRect r = ib_.rect(b);

@@ -94,7 +94,8 @@ TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
   // (the right side fires first). The calibrated trout at the default 100 lu/L in water,
   // neutrally buoyant and strongly coupled, is the configuration in which the fish really swims
   // (at 40 lu/L it hardly advances, and a fish that does not swim is no test of its course), in
-  // the small test domain, for 2 cycles.
+  // the small test domain, for 2 cycles. Measured (0.8.0): advance 0.0720 L, heading +0.355°,
+  // drift +0.0008 L (0.0733 L, +0.271°, +0.0008 L with the open joints of 0.7.0).
   // Tolerance: the cycle-mean heading within 2° of the initial heading and the lateral drift
   // within 0.01 L after 2 cycles, while the fish advances by more than 0.03 L. In the full
   // domain the 10 s run measured +0.27° and 0.0006 L at 1 s (cycle-mean heading −2.5° over the
@@ -115,9 +116,13 @@ TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
   batch.body(0).com(x, y, u, v);
   const double advance_l = (x0 - x) / 0.1;  // heading −x
   std::printf("symmetric pattern, calibrated trout, 2 cycles at 100 lu/L: advance %.4f L, U_mean %.4f BL/s, heading "
-              "change %+.3f deg, lateral drift %+.5f L\n",
-              advance_l, metric(r, "u_mean_bl_s"), metric(r, "heading_change_deg"), metric(r, "lateral_drift_bl"));
+              "change %+.3f deg, lateral drift %+.5f L, largest marker gap %.3f lu\n",
+              advance_l, metric(r, "u_mean_bl_s"), metric(r, "heading_change_deg"), metric(r, "lateral_drift_bl"),
+              metric(r, "marker_gap_max_lu"));
   EXPECT_GT(advance_l, 0.03);
+  // SPEC §2: the markers keep their spacing on the swimming (bent) body
+  EXPECT_LE(metric(r, "marker_gap_max_lu"), 1.0);
+  EXPECT_GT(metric(r, "marker_gap_max_lu"), 0.5);
   EXPECT_LT(std::abs(metric(r, "heading_change_deg")), 2.0);
   EXPECT_LT(std::abs(metric(r, "lateral_drift_bl")), 0.01);
 }

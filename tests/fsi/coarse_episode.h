@@ -77,6 +77,9 @@ class WrappedTrout : public fsi::BodyPort {
   void outline_point(double s, double side, double& x, double& y, double& u, double& v) const override {
     b_->outline_point(s, side, x, y, u, v);
   }
+  void link_point(int i, double s, double side, double& x, double& y, double& u, double& v) const override {
+    b_->link_point(i, s, side, x, y, u, v);
+  }
   fsi::LinkState link(int i) const override { return b_->link(i); }
   void com(double& x, double& y, double& u, double& v) const override { b_->com(x, y, u, v); }
   double heading_rad() const override { return b_->heading_rad(); }

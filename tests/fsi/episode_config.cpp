@@ -152,6 +152,11 @@ TEST(EpisodeConfig, OutOfRangeValueSaysExpectedAndFound) {
   EXPECT_NE(e.find("expected one of cpu | cuda | auto, found \"gpu\""), std::string::npos) << e;
   e = error_of(R"({"ib_iterations": 2.5})");
   EXPECT_NE(e.find("expected an integer in [1, 50]"), std::string::npos) << e;
+  e = error_of(R"({"marker_arc_max_angle_deg": 120})");
+  EXPECT_NE(e.find("/episode/marker_arc_max_angle_deg: expected a number in [0, 90], found 120"), std::string::npos) << e;
+  EXPECT_EQ(fsi::parse_episode_config(nlohmann::json::parse(R"({"marker_arc_max_angle_deg": 0})"), "s.json")
+                .marker_arc_max_angle_deg,
+            0.0);  // 0: no joint-arc markers
   e = error_of(R"({"prescribed": {"envelope_l": [0.5, 0, 0]}})");
   EXPECT_NE(e.find("/episode/prescribed/envelope_l"), std::string::npos) << e;
 }

@@ -105,8 +105,8 @@ FreeRun run_free(const fsi::EpisodeConfig& c) {
 TEST(PrescribedSwimmer, HeldFishThrustsAtAQuarterTimeStep) {
   // 1.0 s at a quarter of the acoustic-scaling time step (0.625 ms, 1600 steps): the held fish
   // runs past the ramp without the tail-tip flow passing |u| = 0.3 lu/ts, and the mean axial
-  // force of the ramp and of the first full-amplitude cycle is thrust (measured −5.2e-5 and
-  // −5.7e-5 N). At the default step the same fish gets +5e-6 N (drag) over 0.1–0.6 s in this
+  // force of the ramp and of the first full-amplitude cycle is thrust (measured −4.7e-5 and
+  // −1.9e-5 N with the marker layout of 0.8.0; −5.2e-5 and −5.7e-5 N before, marker_layout.h). At the default step the same fish gets +5e-6 N (drag) over 0.1–0.6 s in this
   // domain and hits the lattice limit at ~0.75 s: the lattice Mach number of the tail (0.22,
   // tip flow ~0.5) spoils the thrust (COUPLING.md). A tenth of the measured thrust is the bound;
   // the sign is the point.

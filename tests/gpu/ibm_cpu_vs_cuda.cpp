@@ -1,6 +1,7 @@
 // The immersed-boundary fluid batch on CUDA against the CPU reference: the same random marker
-// sets (moving every step) in the same random initial fields give the same fields and group
-// forces within 1e-5 relative (GPU spreading uses atomics, which changes the summation order).
+// sets (moving every step, new weights in the later steps) in the same random initial fields
+// give the same fields and group forces within 1e-5 relative (GPU spreading uses atomics, which
+// changes the summation order).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -80,6 +81,14 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
         v[j] = vel(rng);
         x[b][j] += u[j];
         y[b][j] += v[j];
+      }
+      // from step 10 on, new weights every step, some of them 0 (a bending body's joint arcs,
+      // FluidBatch::set_weights, which keeps the warm start)
+      if (s >= 10) {
+        std::vector<float> w(n);
+        for (int j = 0; j < n; ++j) w[j] = j % 7 == 0 ? 0.0f : ds(rng);
+        cpu->set_weights(b, w.data());
+        gpu->set_weights(b, w.data());
       }
       cpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());
       gpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());

@@ -280,3 +280,101 @@ TEST(Ibm, FromZeroAStepsForcesDoNotDependOnTheStepsBefore) {
 }
 
 }  // namespace
+
+namespace {
+
+// the box force density of domain 0 at global node (i, j), 0 outside the box
+float box_fx_at(ibm::Forcing<ts::CpuExec>& ib, int i, int j) {
+  const ibm::BoxRect r = ib.rect(0);
+  if (i < r.ox || j < r.oy || i >= r.ox + r.w || j >= r.oy + r.h) return 0.0f;
+  return ib.box().fx[static_cast<std::int64_t>(j - r.oy) * r.w + (i - r.ox)];
+}
+
+}  // namespace
+
+// set_weights (a bending body's joint arcs, fsi/marker_layout.h): a marker of weight 0 spreads
+// nothing and adds nothing to its group's force, so the forcing equals that of the layout without
+// it, bit for bit; and new weights keep the warm-start forces (set_layout resets them).
+TEST(Ibm, AMarkerOfZeroWeightIsAbsentAndNewWeightsKeepTheWarmStart) {
+  const int N = 96;
+  const Circle c = circle(N, 40.3f, 39.8f, 12.0f, 4);
+  auto fluid = [](int, int y, float& rho, float& u, float& v) {
+    rho = 1.0f;
+    u = 0.05f + 0.001f * (y - 40);
+    v = 0.01f;
+  };
+  ibm::IbOptions opt;
+  opt.iterations = 4;
+  opt.warm_start = true;
+  // every 8th marker (none of them the circle's extremes in x or y) at weight 0 …
+  std::vector<float> w = c.ds;
+  Circle kept;
+  for (int j = 0; j < N; ++j) {
+    if (j % 8 == 3) {
+      w[j] = 0.0f;
+      continue;
+    }
+    kept.x.push_back(c.x[j]);
+    kept.y.push_back(c.y[j]);
+    kept.ds.push_back(c.ds[j]);
+    kept.group.push_back(c.group[j]);
+  }
+  const int n_kept = static_cast<int>(kept.x.size());
+  std::vector<float> zero(N, 0.0f);
+  ibm::Forcing<ts::CpuExec> with(1, 80, 80, N, opt), without(1, 80, 80, N, opt);
+  with.set_layout(0, N, c.ds.data(), c.group.data(), 4);
+  with.set_weights(0, w.data());
+  with.set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
+  without.set_layout(0, n_kept, kept.ds.data(), kept.group.data(), 4);
+  without.set_markers(0, kept.x.data(), kept.y.data(), zero.data(), zero.data());
+  for (int s = 0; s < 3; ++s) {
+    fill_box(with, 0, fluid);
+    fill_box(without, 0, fluid);
+    with.solve();
+    without.solve();
+  }
+  // … is absent: the same group forces and box forces
+  const std::vector<double> fa = with.group_forces(), fb = without.group_forces();
+  ASSERT_EQ(fa.size(), fb.size());
+  for (std::size_t k = 0; k < fa.size(); ++k) EXPECT_EQ(fa[k], fb[k]) << "group force " << k;
+  double fmax = 0.0;
+  for (int j = 20; j < 60; ++j)
+    for (int i = 20; i < 60; ++i) {
+      ASSERT_EQ(box_fx_at(with, i, j), box_fx_at(without, i, j)) << "node " << i << ", " << j;
+      fmax = std::max(fmax, static_cast<double>(std::fabs(box_fx_at(with, i, j))));
+    }
+  EXPECT_GT(fmax, 1e-3);  // there is a force to compare
+
+  // new weights keep the warm start: setting the same weights again changes nothing, while a
+  // new layout (which starts from zero forces) does
+  ibm::Forcing<ts::CpuExec> again(1, 80, 80, N, opt), reset(1, 80, 80, N, opt);
+  for (auto* ib : {&again, &reset}) {
+    ib->set_layout(0, N, c.ds.data(), c.group.data(), 4);
+    ib->set_weights(0, w.data());
+    ib->set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
+    for (int s = 0; s < 3; ++s) {
+      fill_box(*ib, 0, fluid);
+      ib->solve();
+    }
+  }
+  again.set_weights(0, w.data());
+  reset.set_layout(0, N, c.ds.data(), c.group.data(), 4);
+  reset.set_weights(0, w.data());
+  for (auto* ib : {&again, &reset}) {
+    ib->set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
+    fill_box(*ib, 0, fluid);
+    ib->solve();
+  }
+  with.set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
+  fill_box(with, 0, fluid);
+  with.solve();
+  const std::vector<double> fw = with.group_forces(), fg = again.group_forces(), fr = reset.group_forces();
+  for (std::size_t k = 0; k < fw.size(); ++k) EXPECT_EQ(fg[k], fw[k]) << "group force " << k;
+  double diff = 0.0;
+  for (std::size_t k = 0; k < fw.size(); ++k) diff = std::max(diff, std::fabs(fr[k] - fw[k]) / (std::fabs(fw[k]) + 1e-12));
+  EXPECT_GT(diff, 1e-3) << "a reset layout should start from zero forces";
+  // a negative or non-finite weight is refused
+  std::vector<float> bad = w;
+  bad[5] = -0.1f;
+  EXPECT_THROW(with.set_weights(0, bad.data()), std::invalid_argument);
+}
