@@ -266,26 +266,31 @@ double outline_gap_lu(const BodyPort& body, const MarkerLayout& layout, const Pl
     if (placed.ds[m] > 0.0 && s.group >= 0 && s.group < nl) by_group[static_cast<std::size_t>(s.group)].push_back(m);
     if (s.side != 0.0) s_flank_end = std::max(s_flank_end, s.s_m);
   }
-  double worst = 0.0;  // largest distance from an outline point to its nearest marker [m]
+  double worst2 = 0.0;  // largest squared distance from an outline point to its nearest marker [m²]
   auto sample = [&](P2 p, int g_lo, int g_hi) {
     double best = 1e300;
     for (int g = std::max(0, g_lo); g <= std::min(nl - 1, g_hi); ++g)
       for (std::size_t m : by_group[static_cast<std::size_t>(g)]) {
-        const double d = std::hypot(p.x - placed.x[m], p.y - placed.y[m]);
-        best = std::min(best, d);
+        const double ex = p.x - placed.x[m], ey = p.y - placed.y[m];
+        best = std::min(best, ex * ex + ey * ey);
       }
-    if (best < 1e300) worst = std::max(worst, best);
+    if (best < 1e300) worst2 = std::max(worst2, best);
   };
+  // each link's axis at this state: its front end and unit direction
+  std::vector<P2> axis_a(static_cast<std::size_t>(nl)), axis_u(static_cast<std::size_t>(nl));
+  for (int k = 0; k < nl; ++k) {
+    const P2 a = at(body, k, edges[static_cast<std::size_t>(k)], 0.0).p;
+    const P2 b = at(body, k, edges[static_cast<std::size_t>(k) + 1], 0.0).p;
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    axis_a[static_cast<std::size_t>(k)] = a;
+    axis_u[static_cast<std::size_t>(k)] = len > 0.0 ? P2{(b.x - a.x) / len, (b.y - a.y) / len} : P2{0.0, 0.0};
+  }
   // is p strictly inside link k's part of the body (in its frame: along its axis within the
   // link, across it within the half-width)?
   auto inside = [&](P2 p, int k) {
     if (k < 0 || k >= nl) return false;
-    const P2 a = at(body, k, edges[static_cast<std::size_t>(k)], 0.0).p;
-    const P2 b = at(body, k, edges[static_cast<std::size_t>(k) + 1], 0.0).p;
-    const P2 t = b - a;
-    const double len = std::hypot(t.x, t.y);
-    if (!(len > 0.0)) return false;
-    const P2 u{t.x / len, t.y / len};
+    const P2 a = axis_a[static_cast<std::size_t>(k)], u = axis_u[static_cast<std::size_t>(k)];
+    if (u.x == 0.0 && u.y == 0.0) return false;
     const double s = edges[static_cast<std::size_t>(k)] + dot(p - a, u);
     if (s <= edges[static_cast<std::size_t>(k)] || s >= edges[static_cast<std::size_t>(k) + 1]) return false;
     return std::abs(cross(u, p - a)) < std::max(0.0, body.half_width_m(s)) - 1e-6 * dx;
@@ -332,7 +337,7 @@ double outline_gap_lu(const BodyPort& body, const MarkerLayout& layout, const Pl
       sample(at(body, i, s, 0.0).p, i - 1, i + 1);
     }
   }
-  return 2.0 * worst / dx;
+  return 2.0 * std::sqrt(worst2) / dx;
 }
 
 }  // namespace fsi
