@@ -111,6 +111,7 @@ struct EpisodeBatch::Episode {
   MarkerLayout layout;
   std::vector<float> mx, my, mu, mv, mds;
   PlacedMarkers placed;     // the markers of the last place_markers() (SI, weights in lu)
+  std::vector<int> arc_side;  // the convex side of each joint arc the fluid's markers are on
   double gap_max_lu = 0.0;  // the largest outline gap of the markers so far (outline_gap_lu)
   std::unique_ptr<InternalFluidCorrection> corr;
   std::vector<double> centroid_s_m;
@@ -482,6 +483,14 @@ void EpisodeBatch::place_markers(Episode& e, int b, bool final) {
     if (final) return;
   }
   if (weights_changed) fluid_->set_weights(b, e.mds.data());  // the joint arcs' length follows the angles
+  // a joint arc that went over to the other flank starts there from zero force (its warm-start
+  // forces belong to the other side)
+  e.arc_side.resize(p.convex_side.size(), 1);
+  for (std::size_t a = 0; a < p.convex_side.size(); ++a)
+    if (p.convex_side[a] != e.arc_side[a]) {
+      fluid_->reset_forces(b, e.layout.arcs[a].first, e.layout.arcs[a].count);
+      e.arc_side[a] = p.convex_side[a];
+    }
   fluid_->set_markers(b, e.mx.data(), e.my.data(), e.mu.data(), e.mv.data());
   e.markers_set = true;
   for (int g = 0; g < body.links(); ++g) {
@@ -566,17 +575,17 @@ bool EpisodeBatch::step() {
     if (!e.active) continue;
     ++e.steps;
     sample_metrics(e, b, t1);
-  }
-  for (int b = 0; b < B; ++b) {
-    Episode& e = eps_[static_cast<std::size_t>(b)];
-    if (!e.active) continue;
-    if (n_ % cfg_.wake_every_steps == 0) {
-      sample_wake(e, b, t1);
+    if (e.active && n_ % cfg_.wake_every_steps == 0) {
       // the markers' outline gap at this state (the markers the next step starts from)
       PlacedMarkers now;
       fsi::place_markers(*e.body, e.layout, now);
       e.gap_max_lu = std::max(e.gap_max_lu, outline_gap_lu(*e.body, e.layout, now));
     }
+  }
+  for (int b = 0; b < B; ++b) {
+    Episode& e = eps_[static_cast<std::size_t>(b)];
+    if (!e.active) continue;
+    if (n_ % cfg_.wake_every_steps == 0) sample_wake(e, b, t1);
     if (e.snaps && e.snap_every > 0 && n_ % e.snap_every == 0) {
       std::vector<float> w = fluid_->vorticity(b);
       for (auto& v : w) v = static_cast<float>(v / units_.dt_s);

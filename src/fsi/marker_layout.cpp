@@ -172,7 +172,8 @@ struct ArcGeom {
   double delta = 0, radius_b = 0, omega_a = 0, omega_b = 0;
   int side = 1;
 };
-ArcGeom arc_geometry(const BodyPort& body, const JointArc& a, double dx_m) {
+// side: the flank (±1) to take; 0: the convex one
+ArcGeom arc_geometry(const BodyPort& body, const JointArc& a, double dx_m, int side = 0) {
   const int la = a.joint, lb = a.joint + 1;
   const BodyPoint ja = at(body, la, a.s_m, 0.0), jb = at(body, lb, a.s_m, 0.0);
   ArcGeom g;
@@ -183,7 +184,7 @@ ArcGeom arc_geometry(const BodyPort& body, const JointArc& a, double dx_m) {
   const P2 back = at(body, la, a.s_m - dx_m, 0.0).p;
   const P2 tail = ja.p - back;
   const BodyPoint ea = at(body, la, a.s_m, 1.0), eb = at(body, lb, a.s_m, 1.0);
-  g.side = dot(eb.p - ea.p, tail) >= 0.0 ? 1 : -1;
+  g.side = side != 0 ? side : (dot(eb.p - ea.p, tail) >= 0.0 ? 1 : -1);
   const P2 pa = g.side > 0 ? ea.p : at(body, la, a.s_m, -1.0).p;
   const P2 pb = g.side > 0 ? eb.p : at(body, lb, a.s_m, -1.0).p;
   g.ra = pa - g.j;
@@ -319,13 +320,19 @@ double outline_gap_lu(const BodyPort& body, const MarkerLayout& layout, const Pl
       }
     }
   }
-  // the convex arcs of the joints
-  for (const JointArc& a : layout.arcs) {
-    const ArcGeom g = arc_geometry(body, a, dx);
-    const double len = std::max(std::hypot(g.ra.x, g.ra.y), g.radius_b) * std::abs(g.delta);
-    const int n = std::max(1, static_cast<int>(std::ceil(len / h_out)));
-    for (int k = 0; k <= n; ++k) sample(arc_point(g, static_cast<double>(k) / n).p, a.joint - 1, a.joint + 2);
-  }
+  // the arcs of the joints on both flanks, less their points inside the two links: the concave
+  // arc lies inside the body, the convex one is outline (so the gap does not rest on the side
+  // place_markers chose)
+  for (const JointArc& a : layout.arcs)
+    for (int side : {1, -1}) {
+      const ArcGeom g = arc_geometry(body, a, dx, side);
+      const double len = std::max(std::hypot(g.ra.x, g.ra.y), g.radius_b) * std::abs(g.delta);
+      const int n = std::max(1, static_cast<int>(std::ceil(len / h_out)));
+      for (int k = 1; k < n; ++k) {
+        const P2 p = arc_point(g, static_cast<double>(k) / n).p;
+        if (!inside(p, a.joint) && !inside(p, a.joint + 1)) sample(p, a.joint - 1, a.joint + 2);
+      }
+    }
   // the midline row of the thin tail (from its first marker, one spacing behind the last flank
   // pair, whose two markers are 1 lu apart: the midline between them is not outline)
   const double s_mid = layout.s_midline_m;

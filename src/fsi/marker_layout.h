@@ -86,9 +86,10 @@ void place_markers(const BodyPort& body, const MarkerLayout& layout, PlacedMarke
 std::vector<int> outline_order(const MarkerLayout& layout, const std::vector<int>& convex_side);
 
 // The largest gap of the markers along the body's outline at its present state [lu]: twice the
-// largest distance from a point of the outline (the links' flanks outside their neighbours, the
-// convex arcs of the joints, the midline row of the thin tail) to the nearest marker of positive
-// weight. A straight row of markers d apart gives d.
+// largest distance from a point of the outline to the nearest marker of positive weight. The
+// outline is sampled from the body alone: the links' flanks outside their neighbours, the arcs
+// around the joints on both flanks outside the two links (the convex one; the concave one lies
+// inside), the midline row of the thin tail. A straight row of markers d apart gives d.
 double outline_gap_lu(const BodyPort& body, const MarkerLayout& layout, const PlacedMarkers& placed);
 
 }  // namespace fsi

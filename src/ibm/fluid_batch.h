@@ -90,6 +90,8 @@ class FluidBatch {
   virtual void set_layout(int b, int n, const float* ds, const int* group, int groups) = 0;
   // new arc-length weights [lu] (≥ 0) of the n markers of domain b, keeping its warm-start forces
   virtual void set_weights(int b, const float* ds) = 0;
+  // zero the warm-start forces of markers [first, first + count) of domain b
+  virtual void reset_forces(int b, int first, int count) = 0;
   // positions [lu] and wanted velocities [lu/ts] of the n markers of domain b (host arrays)
   virtual void set_markers(int b, const float* x, const float* y, const float* u, const float* v) = 0;
   // point about which the torque of group g of domain b is taken [lu]

@@ -73,6 +73,9 @@ class Forcing {
   // new arc-length weights (lu, ≥ 0; 0: the marker spreads nothing) of the n markers of domain b,
   // keeping its warm-start forces (a body whose outline length changes as it bends)
   void set_weights(int b, const float* ds);
+  // zero the warm-start forces of markers [first, first + count) of domain b (markers that moved
+  // to another place, e.g. a joint arc whose convex side changed)
+  void reset_forces(int b, int first, int count);
   // positions (lu) and wanted velocities (lu/ts) of the n markers of domain b; places its box
   void set_markers(int b, const float* x, const float* y, const float* u, const float* v);
   // the point about which the torque of group g of domain b is taken (lu); default (0, 0)

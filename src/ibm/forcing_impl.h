@@ -103,6 +103,23 @@ void Forcing<Exec>::set_weights(int b, const float* ds) {
 }
 
 template <class Exec>
+void Forcing<Exec>::reset_forces(int b, int first, int count) {
+  if (b < 0 || b >= B_ || first < 0 || count < 0 || first + count > counts_[b])
+    throw std::out_of_range("ibm::Forcing::reset_forces: markers " + std::to_string(first) + " + " +
+                            std::to_string(count) + " of domain " + std::to_string(b));
+  if (count == 0) return;
+  const std::vector<float> zero(static_cast<std::size_t>(count), 0.0f);
+  const std::size_t off = static_cast<std::size_t>(b) * M_ + static_cast<std::size_t>(first);
+  Fx_.upload(zero.data(), count, off);
+  Fy_.upload(zero.data(), count, off);
+  // and the step's saved start, which a repeated force() goes back to
+  if (Fx0_.size() == Fx_.size() && Fx0_.size() > 0) {
+    Fx0_.upload(zero.data(), count, off);
+    Fy0_.upload(zero.data(), count, off);
+  }
+}
+
+template <class Exec>
 void Forcing<Exec>::set_markers(int b, const float* x, const float* y, const float* u, const float* v) {
   if (b < 0 || b >= B_) throw std::out_of_range("ibm::Forcing::set_markers: domain " + std::to_string(b));
   const int n = counts_[b];

@@ -52,6 +52,7 @@ class ImmersedBatch final : public FluidBatch {
     forces_.assign(static_cast<std::size_t>(lat_.batch_size()) * ib_.groups() * 3, 0.0);
   }
   void set_weights(int b, const float* ds) override { ib_.set_weights(b, ds); }
+  void reset_forces(int b, int first, int count) override { ib_.reset_forces(b, first, count); }
   void set_markers(int b, const float* x, const float* y, const float* u, const float* v) override {
     ib_.set_markers(b, x, y, u, v);
     const BoxRect r = ib_.rect(b);

@@ -1,7 +1,7 @@
 // The immersed-boundary fluid batch on CUDA against the CPU reference: the same random marker
-// sets (moving every step, new weights in the later steps) in the same random initial fields
-// give the same fields and group forces within 1e-5 relative (GPU spreading uses atomics, which
-// changes the summation order).
+// sets (moving every step; new weights in the later steps, some forces reset) in the same random
+// initial fields give the same fields and group forces within 1e-5 relative (GPU spreading uses
+// atomics, which changes the summation order).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -89,6 +89,10 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
         for (int j = 0; j < n; ++j) w[j] = j % 7 == 0 ? 0.0f : ds(rng);
         cpu->set_weights(b, w.data());
         gpu->set_weights(b, w.data());
+      }
+      if (s % 5 == 4) {  // and some markers start again from zero force
+        cpu->reset_forces(b, 10, 15);
+        gpu->reset_forces(b, 10, 15);
       }
       cpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());
       gpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());

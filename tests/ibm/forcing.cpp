@@ -294,7 +294,8 @@ float box_fx_at(ibm::Forcing<ts::CpuExec>& ib, int i, int j) {
 
 // set_weights (a bending body's joint arcs, fsi/marker_layout.h): a marker of weight 0 spreads
 // nothing and adds nothing to its group's force, so the forcing equals that of the layout without
-// it, bit for bit; and new weights keep the warm-start forces (set_layout resets them).
+// it, bit for bit; new weights keep the warm-start forces (set_layout resets them), and
+// reset_forces zeroes them.
 TEST(Ibm, AMarkerOfZeroWeightIsAbsentAndNewWeightsKeepTheWarmStart) {
   const int N = 96;
   const Circle c = circle(N, 40.3f, 39.8f, 12.0f, 4);
@@ -347,8 +348,8 @@ TEST(Ibm, AMarkerOfZeroWeightIsAbsentAndNewWeightsKeepTheWarmStart) {
 
   // new weights keep the warm start: setting the same weights again changes nothing, while a
   // new layout (which starts from zero forces) does
-  ibm::Forcing<ts::CpuExec> again(1, 80, 80, N, opt), reset(1, 80, 80, N, opt);
-  for (auto* ib : {&again, &reset}) {
+  ibm::Forcing<ts::CpuExec> again(1, 80, 80, N, opt), reset(1, 80, 80, N, opt), zeroed(1, 80, 80, N, opt);
+  for (auto* ib : {&again, &reset, &zeroed}) {
     ib->set_layout(0, N, c.ds.data(), c.group.data(), 4);
     ib->set_weights(0, w.data());
     ib->set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
@@ -360,7 +361,8 @@ TEST(Ibm, AMarkerOfZeroWeightIsAbsentAndNewWeightsKeepTheWarmStart) {
   again.set_weights(0, w.data());
   reset.set_layout(0, N, c.ds.data(), c.group.data(), 4);
   reset.set_weights(0, w.data());
-  for (auto* ib : {&again, &reset}) {
+  zeroed.reset_forces(0, 0, N);  // zeroing every marker's warm-start force is a fresh start
+  for (auto* ib : {&again, &reset, &zeroed}) {
     ib->set_markers(0, c.x.data(), c.y.data(), zero.data(), zero.data());
     fill_box(*ib, 0, fluid);
     ib->solve();
@@ -373,6 +375,9 @@ TEST(Ibm, AMarkerOfZeroWeightIsAbsentAndNewWeightsKeepTheWarmStart) {
   double diff = 0.0;
   for (std::size_t k = 0; k < fw.size(); ++k) diff = std::max(diff, std::fabs(fr[k] - fw[k]) / (std::fabs(fw[k]) + 1e-12));
   EXPECT_GT(diff, 1e-3) << "a reset layout should start from zero forces";
+  const std::vector<double> fz = zeroed.group_forces();
+  for (std::size_t k = 0; k < fr.size(); ++k) EXPECT_EQ(fz[k], fr[k]) << "group force " << k;
+  EXPECT_THROW(zeroed.reset_forces(0, N - 2, 3), std::out_of_range);
   // a negative or non-finite weight is refused
   std::vector<float> bad = w;
   bad[5] = -0.1f;
