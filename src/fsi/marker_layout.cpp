@@ -102,11 +102,15 @@ MarkerLayout make_marker_layout(const std::function<double(double)>& half_width_
       a.s_m = sb;
       a.w_lu = std::max(0.0, half_width_m(sb)) / dx_m;
       a.first = static_cast<int>(out.markers.size());
+      a.end_a[0] = a.first - 2;  // link i's last pair, +1 then −1
+      a.end_a[1] = a.first - 1;
       a.count = std::max(0, static_cast<int>(std::ceil(a.w_lu * theta_max / spacing_lu - 1e-9)) - 1);
       for (int k = 1; k <= a.count; ++k) {
         const double t = static_cast<double>(k) / (a.count + 1);
         out.markers.push_back(MarkerSpec{sb, 0.0, t <= 0.5 ? i : i + 1, 0.0, i, t});
       }
+      a.start_b[0] = a.first + a.count;  // link i + 1's first pair, added next
+      a.start_b[1] = a.first + a.count + 1;
       out.arcs.push_back(a);
     }
   }
@@ -170,6 +174,7 @@ BodyPoint at(const BodyPort& body, int link, double s, double side) {
 struct ArcGeom {
   P2 j, vj, ra;
   double delta = 0, radius_b = 0, omega_a = 0, omega_b = 0;
+  double beta = 0;  // blend of the turning rate towards the mean (close markers)
   int side = 1;
 };
 // side: the flank (±1) to take; 0: the convex one
@@ -193,16 +198,23 @@ ArcGeom arc_geometry(const BodyPort& body, const JointArc& a, double dx_m, int s
   g.radius_b = std::hypot(rb.x, rb.y);
   g.omega_a = body.link(la).omega_rad_s;
   g.omega_b = body.link(lb).omega_rad_s;
+  const double chord_lu = 2.0 * a.w_lu * std::sin(0.5 * std::abs(g.delta));
+  g.beta = std::max(0.0, 1.0 - chord_lu / 1.0);
   return g;
 }
-// the point of the arc at fraction t and its velocity: the radius turns at (1 − t) ω_A + t ω_B
+// the turning rate of a joint marker at fraction t: (1 − t) ω_A + t ω_B, blended by β towards
+// the mean (marker_layout.h)
+double turning_rate(const ArcGeom& g, double t) {
+  const double w = (1.0 - t) * g.omega_a + t * g.omega_b;
+  return w + g.beta * (0.5 * (g.omega_a + g.omega_b) - w);
+}
+// the point of the arc at fraction t and its velocity: the radius turns at turning_rate(t)
 BodyPoint arc_point(const ArcGeom& g, double t) {
   const double phi = t * g.delta, c = std::cos(phi), s = std::sin(phi);
   const double ra = std::hypot(g.ra.x, g.ra.y);
   const double scale = ra > 0.0 ? ((1.0 - t) * ra + t * g.radius_b) / ra : 0.0;
   const P2 r{scale * (c * g.ra.x - s * g.ra.y), scale * (s * g.ra.x + c * g.ra.y)};
-  const double w = (1.0 - t) * g.omega_a + t * g.omega_b;
-  return BodyPoint{{g.j.x + r.x, g.j.y + r.y}, {g.vj.x - w * r.y, g.vj.y + w * r.x}};
+  return BodyPoint{{g.j.x + r.x, g.j.y + r.y}, {g.vj.x - turning_rate(g, t) * r.y, g.vj.y + turning_rate(g, t) * r.x}};
 }
 
 }  // namespace
@@ -220,6 +232,16 @@ void place_markers(const BodyPort& body, const MarkerLayout& layout, PlacedMarke
   for (std::size_t a = 0; a < layout.arcs.size(); ++a) {
     const JointArc& arc = layout.arcs[a];
     const ArcGeom g = arc_geometry(body, arc, layout.dx_m);
+    // the flank ends at the joint: rigid on their links, turning like the arc when close
+    if (g.beta > 0.0)
+      for (int f = 0; f < 2; ++f)
+        for (const auto& [m, t] : {std::pair<int, double>{arc.end_a[f], 0.0}, std::pair<int, double>{arc.start_b[f], 1.0}}) {
+          if (m < 0) continue;
+          const auto i = static_cast<std::size_t>(m);
+          const double rx = out.x[i] - g.j.x, ry = out.y[i] - g.j.y, w = turning_rate(g, t);
+          out.u[i] = g.vj.x - w * ry;
+          out.v[i] = g.vj.y + w * rx;
+        }
     out.convex_side[a] = g.side;
     const double weight = arc.count > 0 ? arc.w_lu * std::abs(g.delta) / arc.count : 0.0;
     for (int k = 0; k < arc.count; ++k) {

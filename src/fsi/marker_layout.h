@@ -12,6 +12,14 @@
 // midline markers (two markers closer than the delta-kernel width would force the same nodes
 // twice).
 //
+// Close markers of a joint share its mean turning rate: while the joint is nearly straight the
+// end of one link's flank, the start of the next's and the arc markers between them are closer
+// than the kernel, and markers that close cannot be given different velocities (the multi-direct
+// forcing would build opposite forces in them, which act on the two links as a spurious joint
+// torque). Their radius about the joint turns at ω(t) = (1 − t) ω_A + t ω_B blended towards
+// (ω_A + ω_B)/2 by β = max(0, 1 − c/1 lu), c the chord 2 w sin(|θ|/2) between the flank ends: at
+// a straight joint all move alike, from a chord of 1 lu on each moves with its own link.
+//
 // Joint arcs: the convex flank of a bent joint is the arc of radius w around the joint from the
 // end of one link to the start of the next. Each joint on the two-flank part of the body carries
 // K arc markers, enough that the arc is cut into pieces no longer than the spacing up to a joint
@@ -48,6 +56,9 @@ struct JointArc {
   double w_lu = 0;     // half-width there [lu]: the arc's radius
   int first = 0;       // index of its first arc marker in MarkerLayout::markers
   int count = 0;       // K arc markers
+  // the flank markers at the joint: the end of the first link and the start of the second, on
+  // the +1 and the −1 flank
+  int end_a[2] = {-1, -1}, start_b[2] = {-1, -1};
 };
 
 struct MarkerLayout {

@@ -251,14 +251,16 @@ class AnalyticChain : public fsi::BodyPort {
 };
 
 // The arc markers lie on the convex arc of radius w around the joint, weigh w|θ|/K together, and
-// move with it: their velocities are the time derivatives of their positions (finite difference
-// of a passive bent trout recoiling, whose links turn at different rates).
+// move with it: their velocities are the time derivatives of their positions (central
+// difference on a chain whose links turn at different rates), where the joint's flank ends are
+// at least 1 lu apart; closer, the ends' velocities differ only by c/1 lu of θ̇ w (and by the
+// common turn of two points c apart).
 TEST(MarkerLayout, ArcMarkersLieOnTheConvexArcAndMoveWithIt) {
   AnalyticChain chain(20.0 * kDeg);
   const fsi::MarkerLayout lay = trout_layout(chain, 100.0, 45.0);
   ASSERT_GE(lay.arcs.size(), 8u);
   double worst = 0.0, worst_outline = 0.0, vmax = 0.0;
-  int arcs_checked = 0;
+  int arcs_checked = 0, pairs_checked = 0;
   for (double t : {0.03, 0.11, 0.17, 0.26}) {
     chain.set_time(t);
     fsi::PlacedMarkers a, fwd, back;
@@ -289,12 +291,33 @@ TEST(MarkerLayout, ArcMarkersLieOnTheConvexArcAndMoveWithIt) {
         ++arcs_checked;
       }
     }
+    // a joint's markers closer than 1 lu (chord c < 1 lu) share its mean turning rate instead:
+    // on each flank the end of one link and the start of the next move alike in proportion
+    std::vector<char> blended(lay.markers.size(), 0);
+    for (const fsi::JointArc& arc : lay.arcs) {
+      const int j = arc.joint;
+      const double theta = chain.link(j + 1).angle_rad - chain.link(j).angle_rad;
+      const double c = 2.0 * arc.w_lu * std::sin(0.5 * std::abs(theta));
+      if (c >= 1.0) continue;
+      const double dw = std::abs(chain.link(j + 1).omega_rad_s - chain.link(j).omega_rad_s);
+      const double wm = std::abs(0.5 * (chain.link(j + 1).omega_rad_s + chain.link(j).omega_rad_s));
+      for (int f = 0; f < 2; ++f) {
+        const auto ia = static_cast<std::size_t>(arc.end_a[f]), ib = static_cast<std::size_t>(arc.start_b[f]);
+        const double d = std::hypot(a.u[ia] - a.u[ib], a.v[ia] - a.v[ib]);
+        // (1 − β) of the links' relative turn, plus the common turn of the two points c apart
+        EXPECT_LE(d, (c * dw * arc.w_lu + wm * c) * dx * 1.02 + 1e-12) << "joint " << j << ", chord " << c << " lu";
+        blended[ia] = blended[ib] = 1;
+        ++pairs_checked;
+      }
+      for (int m = arc.first; m < arc.first + arc.count; ++m) blended[static_cast<std::size_t>(m)] = 1;
+    }
     const double h = 1e-6;
     chain.set_time(t + h);
     fsi::place_markers(chain, lay, fwd);
     chain.set_time(t - h);
     fsi::place_markers(chain, lay, back);
     for (std::size_t i = 0; i < lay.markers.size(); ++i) {
+      if (blended[i]) continue;
       const double fu = (fwd.x[i] - back.x[i]) / (2 * h), fv = (fwd.y[i] - back.y[i]) / (2 * h);
       const double e = std::hypot(fu - a.u[i], fv - a.v[i]);
       (lay.markers[i].joint >= 0 ? worst : worst_outline) = std::max(lay.markers[i].joint >= 0 ? worst : worst_outline, e);
@@ -302,8 +325,9 @@ TEST(MarkerLayout, ArcMarkersLieOnTheConvexArcAndMoveWithIt) {
     }
   }
   std::printf("[markers] arc marker velocity against d/dt of its position: %.3g of %.3g m/s (outline markers %.3g); "
-              "%d bent arcs checked\n", worst, vmax, worst_outline, arcs_checked);
+              "%d bent arcs checked, %d close pairs\n", worst, vmax, worst_outline, arcs_checked, pairs_checked);
   EXPECT_GT(arcs_checked, 20);
+  EXPECT_GT(pairs_checked, 4);
   EXPECT_GT(vmax, 0.05);
   EXPECT_LT(worst, 1e-6 * vmax);
 }
