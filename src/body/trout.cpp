@@ -309,12 +309,10 @@ double Trout::time_s() const { return impl_->t; }
 int Trout::substeps(double dt_s) const { return impl_->substeps(dt_s); }
 
 Vec2 Trout::point_position(double s_m, double side) const {
-  const int k = impl_->anat.link_at(s_m);
-  return impl_->world_point(k, impl_->anat.local_point(k, s_m, side));
+  return link_point_position(impl_->anat.link_at(s_m), s_m, side);
 }
 Vec2 Trout::point_velocity(double s_m, double side) const {
-  const int k = impl_->anat.link_at(s_m);
-  return impl_->world_velocity(k, impl_->anat.local_point(k, s_m, side));
+  return link_point_velocity(impl_->anat.link_at(s_m), s_m, side);
 }
 Vec2 Trout::link_point_position(int k, double s_m, double side) const {
   if (k < 0 || k >= kLinks) throw std::out_of_range("Trout::link_point_position: link " + std::to_string(k) + " not in 0..10");

@@ -208,13 +208,19 @@ double turning_rate(const ArcGeom& g, double t) {
   const double w = (1.0 - t) * g.omega_a + t * g.omega_b;
   return w + g.beta * (0.5 * (g.omega_a + g.omega_b) - w);
 }
-// the point of the arc at fraction t and its velocity: the radius turns at turning_rate(t)
+// the velocity of a joint marker at fraction t, radius r from the joint: the joint's velocity
+// plus the radius turning at turning_rate(t)
+P2 joint_marker_velocity(const ArcGeom& g, P2 r, double t) {
+  const double w = turning_rate(g, t);
+  return {g.vj.x - w * r.y, g.vj.y + w * r.x};
+}
+// the point of the arc at fraction t and its velocity
 BodyPoint arc_point(const ArcGeom& g, double t) {
   const double phi = t * g.delta, c = std::cos(phi), s = std::sin(phi);
   const double ra = std::hypot(g.ra.x, g.ra.y);
   const double scale = ra > 0.0 ? ((1.0 - t) * ra + t * g.radius_b) / ra : 0.0;
   const P2 r{scale * (c * g.ra.x - s * g.ra.y), scale * (s * g.ra.x + c * g.ra.y)};
-  return BodyPoint{{g.j.x + r.x, g.j.y + r.y}, {g.vj.x - turning_rate(g, t) * r.y, g.vj.y + turning_rate(g, t) * r.x}};
+  return BodyPoint{{g.j.x + r.x, g.j.y + r.y}, joint_marker_velocity(g, r, t)};
 }
 
 }  // namespace
@@ -238,9 +244,9 @@ void place_markers(const BodyPort& body, const MarkerLayout& layout, PlacedMarke
         for (const auto& [m, t] : {std::pair<int, double>{arc.end_a[f], 0.0}, std::pair<int, double>{arc.start_b[f], 1.0}}) {
           if (m < 0) continue;
           const auto i = static_cast<std::size_t>(m);
-          const double rx = out.x[i] - g.j.x, ry = out.y[i] - g.j.y, w = turning_rate(g, t);
-          out.u[i] = g.vj.x - w * ry;
-          out.v[i] = g.vj.y + w * rx;
+          const P2 v = joint_marker_velocity(g, P2{out.x[i] - g.j.x, out.y[i] - g.j.y}, t);
+          out.u[i] = v.x;
+          out.v[i] = v.y;
         }
     out.convex_side[a] = g.side;
     const double weight = arc.count > 0 ? arc.w_lu * std::abs(g.delta) / arc.count : 0.0;

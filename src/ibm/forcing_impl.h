@@ -11,6 +11,16 @@
 
 namespace ibm {
 
+namespace detail {
+// the IB weights of n markers of domain b: finite and ≥ 0 (0: the marker spreads nothing)
+inline void check_weights(const char* who, int b, int n, const float* ds) {
+  for (int j = 0; j < n; ++j)
+    if (!(ds[j] >= 0.0f) || !std::isfinite(ds[j]))
+      throw std::invalid_argument(std::string(who) + ": marker " + std::to_string(j) + " of domain " +
+                                  std::to_string(b) + " has ds < 0 or not finite");
+}
+}  // namespace detail
+
 template <class Exec>
 Forcing<Exec>::Forcing(int domains, int nx, int ny, int marker_capacity, IbOptions opt, std::int64_t box_capacity)
     : B_(domains), nx_(nx), ny_(ny), M_(marker_capacity), opt_(opt),
@@ -56,13 +66,11 @@ void Forcing<Exec>::set_layout(int b, int n, const float* ds, const int* group, 
     throw std::invalid_argument("ibm::Forcing::set_layout: " + std::to_string(n) +
                                 " markers exceed the capacity of " + std::to_string(M_));
   if (groups < 1) throw std::invalid_argument("ibm::Forcing::set_layout: groups must be >= 1");
-  for (int j = 0; j < n; ++j) {
+  for (int j = 0; j < n; ++j)
     if (group[j] < 0 || group[j] >= groups)
       throw std::invalid_argument("ibm::Forcing::set_layout: marker " + std::to_string(j) + " has group " +
                                   std::to_string(group[j]) + ", expected 0.." + std::to_string(groups - 1));
-    if (!(ds[j] >= 0.0f) || !std::isfinite(ds[j]))
-      throw std::invalid_argument("ibm::Forcing::set_layout: marker " + std::to_string(j) + " has ds < 0 or not finite");
-  }
+  detail::check_weights("ibm::Forcing::set_layout", b, n, ds);
   if (groups > G_) {
     // grow the per-(b, g) torque points, keeping those already set
     std::vector<float> ncx(static_cast<std::size_t>(B_) * groups, 0.0f), ncy(ncx.size(), 0.0f);
@@ -95,10 +103,7 @@ template <class Exec>
 void Forcing<Exec>::set_weights(int b, const float* ds) {
   if (b < 0 || b >= B_) throw std::out_of_range("ibm::Forcing::set_weights: domain " + std::to_string(b));
   const int n = counts_[b];
-  for (int j = 0; j < n; ++j)
-    if (!(ds[j] >= 0.0f) || !std::isfinite(ds[j]))
-      throw std::invalid_argument("ibm::Forcing::set_weights: marker " + std::to_string(j) + " of domain " +
-                                  std::to_string(b) + " has ds < 0 or not finite");
+  detail::check_weights("ibm::Forcing::set_weights", b, n, ds);
   if (n > 0) ds_.upload(ds, n, static_cast<std::size_t>(b) * M_);
 }
 
