@@ -94,8 +94,8 @@ TEST(CalibratedTrout, ASymmetricPatternKeepsCourseOverItsFirstCycles) {
   // (the right side fires first). The calibrated trout at the default 100 lu/L in water,
   // neutrally buoyant and strongly coupled, is the configuration in which the fish really swims
   // (at 40 lu/L it hardly advances, and a fish that does not swim is no test of its course), in
-  // the small test domain, for 2 cycles. Measured (0.8.0): advance 0.0720 L, heading +0.355°,
-  // drift +0.0008 L (0.0733 L, +0.271°, +0.0008 L with the open joints of 0.7.0).
+  // the small test domain, for 2 cycles. Measured (0.8.0): advance 0.0733 L, heading +0.229°,
+  // drift +0.0008 L, marker gap 0.777 lu (0.7.0, open joints: 0.0733 L, +0.271°, +0.0008 L).
   // Tolerance: the cycle-mean heading within 2° of the initial heading and the lateral drift
   // within 0.01 L after 2 cycles, while the fish advances by more than 0.03 L. In the full
   // domain the 10 s run measured +0.27° and 0.0006 L at 1 s (cycle-mean heading −2.5° over the
