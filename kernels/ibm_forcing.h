@@ -210,10 +210,16 @@ struct ZeroBox {
   }
 };
 
-// force and torque of the FLUID ON marker group g of domain b (index = b*G + g): minus the sum
-// of F·ds over the group's markers, torque about (cx, cy) of the group (z component, counter-
-// clockwise positive). out[(b*G + g)*3 + {0, 1, 2}] = Fx, Fy, Tz. Summed in double, in marker
-// order, on both backends (deterministic).
+// force, torque and power of the FLUID ON marker group g of domain b (index = b*G + g): minus
+// the sum of F·ds over the group's markers, torque about (cx, cy) of the group (z component,
+// counter-clockwise positive), and the power sums of f = −F ds with the markers' wanted (body)
+// velocities u: Pxx = Σ f_x u_x, Pyy = Σ f_y u_y, Pxy = Σ (f_x u_y + f_y u_x). The power of the
+// fluid on the group is Pxx + Pyy, and along any unit direction e (the swimming axis, or the
+// lateral one) the part Σ (f·e)(u·e) = Pxx e_x² + Pyy e_y² + Pxy e_x e_y. These are the marker
+// sums themselves, so they hold for markers that do not move rigidly with one link (the joint
+// arcs), where F·V + Tz·ω of the group does not.
+// out[(b*G + g)*6 + {0, …, 5}] = Fx, Fy, Tz, Pxx, Pyy, Pxy. Summed in double, in marker order,
+// on both backends (deterministic).
 struct GroupForces {
   MarkerView mk;
   const float* cx;  // per (b, g)
@@ -224,7 +230,7 @@ struct GroupForces {
     const int b = static_cast<int>(k / groups);
     const int g = static_cast<int>(k % groups);
     const int n = mk.count[b];
-    double fx = 0.0, fy = 0.0, tz = 0.0;
+    double fx = 0.0, fy = 0.0, tz = 0.0, pxx = 0.0, pyy = 0.0, pxy = 0.0;
     const double px = cx[k], py = cy[k];
     for (int j = 0; j < n; ++j) {
       const std::int64_t i = static_cast<std::int64_t>(b) * mk.capacity + j;
@@ -232,13 +238,21 @@ struct GroupForces {
       const double s = mk.ds[i];
       const double Fx = -static_cast<double>(mk.Fx[i]) * s;
       const double Fy = -static_cast<double>(mk.Fy[i]) * s;
+      const double u = mk.u[i], v = mk.v[i];
       fx += Fx;
       fy += Fy;
       tz += (mk.x[i] - px) * Fy - (mk.y[i] - py) * Fx;
+      pxx += Fx * u;
+      pyy += Fy * v;
+      pxy += Fx * v + Fy * u;
     }
-    out[k * 3 + 0] = fx;
-    out[k * 3 + 1] = fy;
-    out[k * 3 + 2] = tz;
+    double* o = out + k * 6;
+    o[0] = fx;
+    o[1] = fy;
+    o[2] = tz;
+    o[3] = pxx;
+    o[4] = pyy;
+    o[5] = pxy;
   }
 };
 

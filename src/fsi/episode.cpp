@@ -41,9 +41,10 @@ const std::vector<sweep::MetricSpec>& episode_metrics() {
       {"tail_beat_frequency_hz", "Hz", "1/TBC"},
       {"body_wave_phase_span_deg", "deg", "0.5 L × dφ/ds, φ the phase of the joint angles (the bending wave), posterior joints, last 2 cycles"},
       {"body_wavelength_l", "L", "bending wavelength 360°/(dφ/ds) over the joints at s ≥ 0.45 L; NaN for a standing or headward wave"},
-      {"froude_efficiency", "1", "<T><U>/<P_hydro> over the last 2 cycles (metrics_efficiency.h)"},
+      {"froude_efficiency", "1", "<T><U>/(<T><U> + <P_lateral>) over the last 2 cycles (Borazjani & Sotiropoulos 2008; metrics_efficiency.h)"},
       {"thrust_mean_n", "N", "mean thrust part of the axial fluid force, last 2 cycles"},
-      {"power_hydro_mean_w", "W", "mean power the body delivers to the fluid, last 2 cycles"},
+      {"power_hydro_mean_w", "W", "mean power the body delivers to the fluid, -sum over the markers of f.u, last 2 cycles"},
+      {"power_lateral_mean_w", "W", "mean power the body delivers to the fluid in its lateral motion (normal to the initial heading), last 2 cycles"},
       {"dke_mean_m3_s2", "m^3/s^2", "mean deformation kinetic energy ∫|u_d|²/2 ds, last 2 cycles"},
       {"wke_m2_s2", "m^2/s^2", "wake kinetic energy mean |u|²/2 over the wake window, last 2 cycles"},
       {"enstrophy_1_s2", "1/s^2", "mean ω²/2 over the wake window, last 2 cycles"},
@@ -81,11 +82,12 @@ std::vector<std::string> implausible_metrics(const std::vector<double>& metrics)
     char buf[64];
     std::snprintf(buf, sizeof buf, "%.3g", eta);
     out.push_back(std::string("froude_efficiency = ") + buf +
-                  " exceeds 1: the fluid loads on the links are not physical. A warm-started IB "
-                  "forcing or too few IB iterations leave spurious marker forces that load "
-                  "neighbouring links against each other; \"ib_warm_start\": false with "
-                  "\"ib_iterations\": 8 (the implicit coupling's defaults) removes them "
-                  "(docs/COUPLING.md, \"Resolution and step study of the calibrated trout\")");
+                  " exceeds 1: the mean lateral power is negative, so the fluid drove the body's "
+                  "lateral motion, which a swimming fish does not do; the fluid loads are suspect. A "
+                  "warm-started IB forcing or too few IB iterations leave spurious marker forces; "
+                  "\"ib_warm_start\": false with \"ib_iterations\": 8 (the implicit coupling's "
+                  "defaults) removes them (docs/COUPLING.md, \"Resolution and step study of the "
+                  "calibrated trout\")");
   }
   return out;
 }
@@ -120,6 +122,7 @@ struct EpisodeBatch::Episode {
   LinkLoadsSI fluid_loads;  // of the fluid in the last step
   std::vector<double> excitation;
   double ib_fx_n = 0.0, ib_fy_n = 0.0;
+  PowerSums power;  // the fluid's power on the body's markers in the last step (compute_loads)
 
   // the strongly coupled scheme (EpisodeConfig::coupling = implicit)
   std::unique_ptr<LoadCoupler> qn;
@@ -513,21 +516,33 @@ void EpisodeBatch::place_markers(Episode& e, int b, bool final) {
 void EpisodeBatch::compute_loads(Episode& e, int b, const std::vector<double>& gf, bool relax) {
   const int G = fluid_->groups();
   const int nl = e.body->links();
+  const std::vector<double>& gp = fluid_->group_power();
   e.ib_fx_n = e.ib_fy_n = 0.0;
+  e.power = PowerSums{};
   for (int i = 0; i < nl; ++i) {
-    const double* f = &gf[(static_cast<std::size_t>(b) * G + static_cast<std::size_t>(i)) * 3];
+    const std::size_t g = static_cast<std::size_t>(b) * G + static_cast<std::size_t>(i);
+    const double* f = &gf[g * 3];
     double fx = units_.force_to_si(f[0]);
     double fy = units_.force_to_si(f[1]);
     double tz = units_.torque_to_si(f[2]);
     e.ib_fx_n -= fx;  // the IB force on the fluid is minus the fluid force on the markers
     e.ib_fy_n -= fy;
+    // the power sums of the group's markers (exact where markers do not move rigidly with the
+    // link: the joint arcs), plus the inner fluid's part: its force at its centroid, its spin
+    e.power.xx += units_.power_to_si(gp[g * 3 + 0]);
+    e.power.yy += units_.power_to_si(gp[g * 3 + 1]);
+    e.power.xy += units_.power_to_si(gp[g * 3 + 2]);
     if (cfg_.internal_fluid_correction) {
       LinkState l = e.body->link(i);
       double cx, cy, cu, cv;
       e.body->outline_point(e.centroid_s_m[static_cast<std::size_t>(i)], 0.0, cx, cy, cu, cv);
-      fx += e.corr->force_x(i);
-      fy += e.corr->force_y(i);
-      tz += e.corr->torque(i, cx - l.x_m, cy - l.y_m);
+      const double cfx = e.corr->force_x(i), cfy = e.corr->force_y(i);
+      const double ctz = e.corr->torque(i, cx - l.x_m, cy - l.y_m);
+      fx += cfx;
+      fy += cfy;
+      tz += ctz;
+      e.power.add(cfx, cfy, cu, cv);
+      e.power.spin += e.corr->torque(i, 0.0, 0.0) * l.omega_rad_s;
     }
     const auto k = static_cast<std::size_t>(i);
     e.fluid_loads.fx_n[k] = fx;
@@ -780,16 +795,10 @@ void EpisodeBatch::sample_metrics(Episode& e, int /*b*/, double t) {
   const int nl = body.links();
   if (t > 0.0) {
     const auto n = static_cast<std::size_t>(nl);
-    std::vector<double> ux(n), uy(n), om(n);
-    for (int i = 0; i < nl; ++i) {
-      LinkState l = body.link(i);
-      ux[static_cast<std::size_t>(i)] = l.vx_m_s;
-      uy[static_cast<std::size_t>(i)] = l.vy_m_s;
-      om[static_cast<std::size_t>(i)] = l.omega_rad_s;
-    }
     const LinkLoadsSI& f = e.fluid_loads;
-    HydroSample h = hydro_sample(f.fx_n.data(), f.fy_n.data(), f.tz_nm.data(), ux.data(), uy.data(), om.data(), n,
-                                 e.heading0);
+    // thrust and drag from the links' forces; the powers from the marker sums of the same step
+    // (compute_loads), at the velocities the markers were forced with
+    const HydroSample h = hydro_sample(f.fx_n.data(), f.fy_n.data(), n, e.heading0, e.power);
     const double u_fwd = cu * std::cos(e.heading0) + cv * std::sin(e.heading0);
     e.froude->add(t, h, u_fwd);
     if (e.steps % cfg_.force_map_every_steps == 0) {
@@ -920,6 +929,7 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
   set("froude_efficiency", fr.froude_efficiency);
   set("thrust_mean_n", fr.thrust_mean_n);
   set("power_hydro_mean_w", fr.power_hydro_mean_w);
+  set("power_lateral_mean_w", fr.power_lateral_mean_w);
   set("lateral_impulse_pos_head_n_s", fm.lateral_impulse_pos_n_s[0]);
   set("lateral_impulse_pos_mid_n_s", fm.lateral_impulse_pos_n_s[1]);
   set("lateral_impulse_pos_tail_n_s", fm.lateral_impulse_pos_n_s[2]);

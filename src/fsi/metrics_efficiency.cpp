@@ -31,25 +31,30 @@ Energetics energetics(double work_active_j, double duration_s, double body_mass_
   return e;
 }
 
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* tz_nm, const double* ux_m_s,
-                         const double* uy_m_s, const double* omega_rad_s, std::size_t n,
-                         double initial_heading_rad) {
-  if ((tz_nm == nullptr) != (omega_rad_s == nullptr))
-    throw std::invalid_argument("hydro_sample: give both the torques and the angular velocities, or neither");
+PowerSums power_sums(const double* fx_n, const double* fy_n, const double* ux_m_s, const double* uy_m_s,
+                     std::size_t n) {
+  PowerSums p;
+  for (std::size_t i = 0; i < n; ++i) p.add(fx_n[i], fy_n[i], ux_m_s[i], uy_m_s[i]);
+  return p;
+}
+
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double initial_heading_rad,
+                         const PowerSums& p) {
   const double ex = std::cos(initial_heading_rad), ey = std::sin(initial_heading_rad);
   HydroSample h;
   for (std::size_t i = 0; i < n; ++i) {
     const double fa = fx_n[i] * ex + fy_n[i] * ey;
     if (fa > 0.0) h.thrust_n += fa; else h.drag_n += fa;
-    h.power_hydro_w -= fx_n[i] * ux_m_s[i] + fy_n[i] * uy_m_s[i];
-    if (tz_nm != nullptr) h.power_hydro_w -= tz_nm[i] * omega_rad_s[i];
   }
+  h.power_hydro_w = -p.total();
+  h.power_lateral_w = -(p.along(-ey, ex) + p.spin);
   return h;
 }
 
-double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_hydro_mean_w) {
-  if (!(power_hydro_mean_w > 0.0)) return kNaN;
-  return thrust_mean_n * u_mean_m_s / power_hydro_mean_w;
+double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_lateral_mean_w) {
+  const double useful = thrust_mean_n * u_mean_m_s;
+  if (!(useful + power_lateral_mean_w > 0.0)) return kNaN;
+  return useful / (useful + power_lateral_mean_w);
 }
 
 FroudeAccumulator::FroudeAccumulator(double window_s) : window_(window_s) {}
@@ -69,14 +74,16 @@ FroudeResult FroudeAccumulator::result() const {
     r.thrust_mean_n += window_[k].h.thrust_n;
     r.drag_mean_n += window_[k].h.drag_n;
     r.power_hydro_mean_w += window_[k].h.power_hydro_w;
+    r.power_lateral_mean_w += window_[k].h.power_lateral_w;
     r.u_mean_m_s += window_[k].u_m_s;
   }
   const double n = static_cast<double>(window_.size());
   r.thrust_mean_n /= n;
   r.drag_mean_n /= n;
   r.power_hydro_mean_w /= n;
+  r.power_lateral_mean_w /= n;
   r.u_mean_m_s /= n;
-  r.froude_efficiency = froude_efficiency(r.thrust_mean_n, r.u_mean_m_s, r.power_hydro_mean_w);
+  r.froude_efficiency = froude_efficiency(r.thrust_mean_n, r.u_mean_m_s, r.power_lateral_mean_w);
   return r;
 }
 

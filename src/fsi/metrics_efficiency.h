@@ -6,30 +6,36 @@
 // cost of transport CoT = W_active / (M·d) [J/(kg·m)] with M the body mass and d the net
 // forward distance (NaN when d <= 0: the fish did not advance).
 //
-// Hydrodynamic side, per sample, from the forces of the fluid on the body f_i [N] (per marker
-// or per link) and the body velocities u_i [m/s] at the same points:
-//   axial force along the initial heading e0:  f_i·e0
+// Hydrodynamic side, per sample, from the forces of the fluid on the body f_j [N] at points j
+// that move with the body velocities u_j [m/s] (the immersed-boundary markers), summed as
+// PowerSums (xx = Σ f_x u_x, yy = Σ f_y u_y, xy = Σ (f_x u_y + f_y u_x)), and from the forces per
+// link (or point) for the axial split, along the initial heading e0 and its normal n:
 //   thrust T  = Σ_i max(f_i·e0, 0),  drag D = Σ_i min(f_i·e0, 0)  (so T + D = net axial force)
-//   P_hydro   = −Σ_i f_i·u_i, the power the body delivers to the fluid
-// For rigid links the marker sum collapses exactly: with u_j = V + ω ẑ × r_j at the markers j
-// of a link, Σ_j f_j·u_j = F·V + T_z ω, F = Σ_j f_j and T_z = Σ_j (r_j × f_j)_z about the point
-// whose velocity V is (the link's centre of mass). So links pass their torques and angular
-// velocities too; point samples pass nullptr for both (no rotation term).
-// Froude efficiency over the trailing window (last 2 cycles):
-//   η = ⟨T⟩·⟨U⟩ / ⟨P_hydro⟩
-// with U the forward speed of the centre of mass along e0. This is the useful power of the
-// thrust over the total hydrodynamic power; Borazjani & Sotiropoulos (2008, J. Exp. Biol. 211,
-// 1541–1558) use this form, with the denominator written as ⟨T⟩U + ⟨P_lateral⟩. For a
-// self-propelled body the mean net axial force is ~0, so T must be separated from the drag;
-// the local split above is one choice and not unique (Maertens, Triantafyllou & Yue 2015,
-// Bioinspir. Biomim. 10, 046013, discuss why), so η depends on the force sampling (markers
-// or links) and is comparable between points only with the same sampling. NaN when ⟨P_hydro⟩ <= 0.
+//   P_hydro   = −Σ_j f_j·u_j, the power the body delivers to the fluid
+//   P_lateral = −Σ_j (f_j·n)(u_j·n), its part in the lateral motion (PowerSums::along(n))
+// The power sums are marker sums: the markers of a joint arc (and the flank ends of a nearly
+// straight joint) move with the joint, not rigidly with one link, so the link form F·V + T_z ω
+// would miss their work; the episode takes them from the forcing (ibm::FluidBatch::group_power).
+// A rotation about a point of its own (the inner fluid's spin I_c α ω, fsi::InternalFluidCorrection)
+// has no axial or lateral direction; it is kept in `spin` and counted as lateral.
+// Froude efficiency over the trailing window (last 2 cycles), after Borazjani & Sotiropoulos
+// (2008, J. Exp. Biol. 211, 1541–1558), who write it η = T U / (T U + P_lateral):
+//   η = ⟨T⟩⟨U⟩ / (⟨T⟩⟨U⟩ + ⟨P_lateral⟩)
+// with U the forward speed of the centre of mass along e0: the thrust's useful power over that
+// plus the power lost to the lateral motion. P_hydro itself is not the denominator: in
+// self-propulsion the thrust's work and the drag's cancel in it (T + D ≈ 0, u·e0 ≈ U), so
+// P_hydro ≈ P_lateral, and T U / P_hydro can exceed 1 (0.8.0 did that: 1.47). For a
+// self-propelled body T must be separated from the drag; the local split above is one choice and
+// not unique (Maertens, Triantafyllou & Yue 2015, Bioinspir. Biomim. 10, 046013, discuss why), so
+// η depends on the force sampling (here per link) and is comparable between points only with the
+// same sampling. NaN when ⟨T⟩⟨U⟩ + ⟨P_lateral⟩ <= 0.
 //
 // Example:
 //   double w_j = fsi::active_work_j(power_w, dt_s);
 //   fsi::Energetics e = fsi::energetics(w_j, duration_s, mass_kg, speed.forward_distance_m);
-//   fsi::FroudeAccumulator fr(1.0);                                  // last 2 cycles
-//   fsi::HydroSample h = fsi::hydro_sample(fx, fy, tz, ux, uy, om, n, theta0);  // every step, per link
+//   fsi::FroudeAccumulator fr(1.0);                                   // last 2 cycles
+//   fsi::PowerSums p = fsi::power_sums(fx, fy, ux, uy, n_markers);    // every step
+//   fsi::HydroSample h = fsi::hydro_sample(link_fx, link_fy, n_links, theta0, p);
 //   fr.add(t_s, h, u_forward_m_s);
 //   double eta = fr.result().froude_efficiency;
 #pragma once
@@ -53,30 +59,48 @@ struct Energetics {
 Energetics energetics(double work_active_j, double duration_s, double body_mass_kg,
                       double forward_distance_m);
 
-struct HydroSample {
-  double thrust_n = 0.0;       // Σ max(f·e0, 0)
-  double drag_n = 0.0;         // Σ min(f·e0, 0) (<= 0)
-  double power_hydro_w = 0.0;  // −Σ f·u
+// power sums of fluid forces f [N] on points moving at u [m/s]: the power of the forces, total
+// and along a direction, without keeping the points
+struct PowerSums {
+  double xx = 0.0, yy = 0.0, xy = 0.0;  // Σ f_x u_x, Σ f_y u_y, Σ (f_x u_y + f_y u_x) [W]
+  double spin = 0.0;                    // rotations about a point of their own, Σ T_z ω [W]
+  void add(double fx, double fy, double ux, double uy) {
+    xx += fx * ux;
+    yy += fy * uy;
+    xy += fx * uy + fy * ux;
+  }
+  double total() const { return xx + yy + spin; }  // Σ f·u (+ spin)
+  // Σ (f·e)(u·e) for a unit vector e (spin excluded)
+  double along(double ex, double ey) const { return xx * ex * ex + yy * ey * ey + xy * ex * ey; }
 };
 
-// one instant: n points or links with fluid-on-body forces fx_n, fy_n [N] and body velocities
-// ux, uy [m/s] (lab); for links also the fluid torques tz_nm [N m] about the centre of mass and
-// the angular velocities omega [rad/s] (both nullptr for points)
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, const double* tz_nm, const double* ux_m_s,
-                         const double* uy_m_s, const double* omega_rad_s, std::size_t n,
-                         double initial_heading_rad);
+PowerSums power_sums(const double* fx_n, const double* fy_n, const double* ux_m_s, const double* uy_m_s,
+                     std::size_t n);
+
+struct HydroSample {
+  double thrust_n = 0.0;         // Σ max(f·e0, 0)
+  double drag_n = 0.0;           // Σ min(f·e0, 0) (<= 0)
+  double power_hydro_w = 0.0;    // −Σ f·u
+  double power_lateral_w = 0.0;  // −Σ (f·n)(u·n) − spin, n ⊥ e0
+};
+
+// one instant: the axial split of n forces of the fluid on the body fx_n, fy_n [N] (per link or
+// point, lab frame) and the powers of the power sums p (markers), for the initial heading
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double initial_heading_rad,
+                         const PowerSums& p);
 
 struct FroudeResult {
   double thrust_mean_n = 0.0;
   double drag_mean_n = 0.0;
   double u_mean_m_s = 0.0;
   double power_hydro_mean_w = 0.0;
-  double froude_efficiency = 0.0;  // ⟨T⟩⟨U⟩/⟨P_hydro⟩, NaN if ⟨P_hydro⟩ <= 0 or no samples
+  double power_lateral_mean_w = 0.0;
+  double froude_efficiency = 0.0;  // ⟨T⟩⟨U⟩/(⟨T⟩⟨U⟩ + ⟨P_lateral⟩), NaN if that sum <= 0 or no samples
   std::size_t n_samples = 0;
 };
 
-// η = ⟨T⟩⟨U⟩/⟨P_hydro⟩ from means that the caller formed
-double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_hydro_mean_w);
+// η = ⟨T⟩⟨U⟩/(⟨T⟩⟨U⟩ + ⟨P_lateral⟩) from means that the caller formed
+double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_lateral_mean_w);
 
 // means over the trailing window of length window_s (samples equally spaced in time)
 class FroudeAccumulator {

@@ -110,6 +110,13 @@ class FluidBatch {
   // force and torque of the fluid on each group during the last step: B × G × 3 (Fx, Fy, Tz),
   // lattice units (force per unit depth of 1 lu)
   virtual const std::vector<double>& group_forces() const = 0;
+  // power sums of the fluid on each group during the last step, B × G × 3: Pxx = Σ f_x u_x,
+  // Pyy = Σ f_y u_y, Pxy = Σ (f_x u_y + f_y u_x) over the group's markers, f = −F ds the fluid's
+  // force on the marker and u its wanted (body) velocity, lattice units (force per 1 lu depth ×
+  // lu/ts). Pxx + Pyy is the power of the fluid on the group; along a unit direction e the part
+  // Σ (f·e)(u·e) = Pxx e_x² + Pyy e_y² + Pxy e_x e_y (fsi::PowerSums). Marker sums, so exact also
+  // for markers that do not move rigidly with their link, where F·V + Tz·ω of group_forces() is not
+  virtual const std::vector<double>& group_power() const = 0;
 
   // ρ, u of domain b in a window (all of it by default), row-major y*nx + x
   virtual lbm::Fields fields(int b, lbm::Window w = {}) = 0;

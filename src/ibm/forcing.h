@@ -104,6 +104,11 @@ class Forcing {
   void interpolate(std::vector<float>& u, std::vector<float>& v);
   // force and torque of the fluid ON each group, lattice units: B × G × 3 (Fx, Fy, Tz)
   std::vector<double> group_forces();
+  // the same, and the power sums of the fluid ON each group, B × G × 3: Pxx = Σ f_x u_x,
+  // Pyy = Σ f_y u_y, Pxy = Σ (f_x u_y + f_y u_x) with f = −F ds and u the markers' wanted
+  // velocities [lu force × lu/ts] (kernels/ibm_forcing.h, GroupForces); one kernel and one
+  // download for both
+  void group_loads(std::vector<double>& forces, std::vector<double>& power);
   // marker forces F (on the fluid), host arrays of B*M
   void marker_forces(std::vector<float>& Fx, std::vector<float>& Fy);
   // keep the marker forces that the next solve() warm-starts from, and put them back: solving
@@ -124,6 +129,7 @@ class Forcing {
   std::vector<BoxRect> rects_;
   std::vector<float> cx_, cy_;  // torque points per (b, g), host
   std::vector<float> hx_, hy_, hu_, hv_;  // host mirrors of positions and velocities
+  std::vector<double> sums_;              // host copy of gsum_
   bool rects_dirty_ = true;
   float* fx_ext_ = nullptr;
   float* fy_ext_ = nullptr;

@@ -56,7 +56,7 @@ Forcing<Exec>::Forcing(int domains, int nx, int ny, int marker_capacity, IbOptio
   cy_.assign(B_, 0.0f);
   dcx_.resize(B_);
   dcy_.resize(B_);
-  gsum_.resize(static_cast<std::size_t>(B_) * 3);
+  gsum_.resize(static_cast<std::size_t>(B_) * 6);
 }
 
 template <class Exec>
@@ -84,7 +84,7 @@ void Forcing<Exec>::set_layout(int b, int n, const float* ds, const int* group, 
     G_ = groups;
     dcx_.resize(cx_.size());
     dcy_.resize(cy_.size());
-    gsum_.resize(static_cast<std::size_t>(B_) * G_ * 3);
+    gsum_.resize(static_cast<std::size_t>(B_) * G_ * 6);
   }
   const std::size_t off = static_cast<std::size_t>(b) * M_;
   if (n > 0) {
@@ -238,14 +238,28 @@ void Forcing<Exec>::interpolate(std::vector<float>& u, std::vector<float>& v) {
 }
 
 template <class Exec>
-std::vector<double> Forcing<Exec>::group_forces() {
+void Forcing<Exec>::group_loads(std::vector<double>& forces, std::vector<double>& power) {
   dcx_.upload(cx_.data(), cx_.size());
   dcy_.upload(cy_.data(), cy_.size());
   const ts::index_t n = static_cast<ts::index_t>(B_) * G_;
   Exec::for_each(n, GroupForces{markers(), dcx_.data(), dcy_.data(), G_, gsum_.data()});
-  std::vector<double> out(static_cast<std::size_t>(n) * 3);
-  gsum_.download(out.data(), out.size());
-  return out;
+  // one download of the B × G × 6 sums, split here
+  sums_.resize(static_cast<std::size_t>(n) * 6);
+  gsum_.download(sums_.data(), sums_.size());
+  forces.resize(static_cast<std::size_t>(n) * 3);
+  power.resize(static_cast<std::size_t>(n) * 3);
+  for (std::size_t k = 0; k < static_cast<std::size_t>(n); ++k)
+    for (std::size_t c = 0; c < 3; ++c) {
+      forces[k * 3 + c] = sums_[k * 6 + c];
+      power[k * 3 + c] = sums_[k * 6 + 3 + c];
+    }
+}
+
+template <class Exec>
+std::vector<double> Forcing<Exec>::group_forces() {
+  std::vector<double> f, p;
+  group_loads(f, p);
+  return f;
 }
 
 template <class Exec>

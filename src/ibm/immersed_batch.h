@@ -37,6 +37,7 @@ class ImmersedBatch final : public FluidBatch {
         status_(lat_.batch_size()) {
     ib_.attach_force(lat_.box_fx(), lat_.box_fy());
     forces_.assign(static_cast<std::size_t>(lat_.batch_size()) * 3, 0.0);
+    power_.assign(static_cast<std::size_t>(lat_.batch_size()) * 3, 0.0);
   }
 
   const char* backend_name() const override { return Exec::name; }
@@ -50,6 +51,7 @@ class ImmersedBatch final : public FluidBatch {
   void set_layout(int b, int n, const float* ds, const int* group, int groups) override {
     ib_.set_layout(b, n, ds, group, groups);
     forces_.assign(static_cast<std::size_t>(lat_.batch_size()) * ib_.groups() * 3, 0.0);
+    power_.assign(static_cast<std::size_t>(lat_.batch_size()) * ib_.groups() * 3, 0.0);
   }
   void set_weights(int b, const float* ds) override { ib_.set_weights(b, ds); }
   void reset_forces(int b, int first, int count) override { ib_.reset_forces(b, first, count); }
@@ -78,9 +80,10 @@ class ImmersedBatch final : public FluidBatch {
     if (area > 0) {
       Exec::for_each(static_cast<ts::index_t>(lat_.batch_size()) * area, BoxMoments{lat_.view(), ib_.box(), area});
       ib_.solve();
-      forces_ = ib_.group_forces();
+      ib_.group_loads(forces_, power_);
     } else {
       std::fill(forces_.begin(), forces_.end(), 0.0);
+      std::fill(power_.begin(), power_.end(), 0.0);
     }
   }
 
@@ -91,6 +94,7 @@ class ImmersedBatch final : public FluidBatch {
     if (opt_.divergence_interval > 0 && lat_.time_step() % opt_.divergence_interval == 0) check_divergence();
   }
   const std::vector<double>& group_forces() const override { return forces_; }
+  const std::vector<double>& group_power() const override { return power_; }
 
   lbm::Fields fields(int b, lbm::Window w) override { return lat_.macroscopic(b, 1, w); }
 
@@ -161,6 +165,7 @@ class ImmersedBatch final : public FluidBatch {
   FluidOptions opt_;
   std::vector<DomainStatus> status_;
   std::vector<double> forces_;
+  std::vector<double> power_;  // B × G × 3, see group_power()
   bool forced_ = false;  // force() has run since the last advance()
   // device scratch of wake_row_sums: the window's ρ, u, v and the row sums
   ts::Buffer<float, Exec> wake_rho_, wake_u_, wake_v_;

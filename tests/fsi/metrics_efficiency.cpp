@@ -32,60 +32,62 @@ TEST(Energetics, CostOfTransportIsUndefinedWithoutProgress) {
 }
 
 TEST(Froude, ThrustAndDragAreThePositiveAndNegativeAxialParts) {
-  // heading −x: forward is −x, so lab fx = −3 is 3 N of thrust
+  // heading −x: forward is −x, so lab fx = −3 is 3 N of thrust; the lateral direction is y
   const double fx[4] = {-3.0, 1.0, -2.0, 0.5}, fy[4] = {0.0, 1.0, 0.0, -1.0};
   const double ux[4] = {-0.1, -0.1, -0.1, -0.1}, uy[4] = {0.0, 0.2, 0.0, -0.3};
-  const fsi::HydroSample h = fsi::hydro_sample(fx, fy, nullptr, ux, uy, nullptr, 4, kPi);
+  const fsi::HydroSample h = fsi::hydro_sample(fx, fy, 4, kPi, fsi::power_sums(fx, fy, ux, uy, 4));
   EXPECT_NEAR(h.thrust_n, 5.0, 1e-12);
   EXPECT_NEAR(h.drag_n, -1.5, 1e-12);
-  // P = −Σ f·u = −(0.3 − 0.1 + 0.2 − 0.05) − (0.2 + 0.3) = −0.85
+  // P = −Σ f·u = −(0.3 − 0.1 + 0.2 − 0.05) − (0.2 + 0.3) = −0.85; lateral −Σ f_y u_y = −0.5
   EXPECT_NEAR(h.power_hydro_w, -0.85, 1e-12);
+  EXPECT_NEAR(h.power_lateral_w, -0.5, 1e-12);
 }
 
-TEST(Froude, ALinksPowerIsTheSumOverItsMarkersIncludingTheRotation) {
-  // a rigid link with centre of mass c moves with V and turns with ω; its markers j at r_j from c
-  // move with u_j = V + ω ẑ × r_j. The power the fluid forces f_j take out of it,
-  // Σ_j f_j·u_j, equals F·V + T_z ω (F = Σ f_j, T_z = Σ (r_j × f_j)_z): the link form must carry
-  // the torque term, which a yawing or pitching link delivers even where V = 0
-  const int M = 40;
-  const double c[2] = {0.31, -0.07}, V[2] = {-0.12, 0.045}, w = 3.7;
-  double mx[M], my[M], ux[M], uy[M], fx[M], fy[M];
-  double F[2] = {0.0, 0.0}, T = 0.0;
-  for (int j = 0; j < M; ++j) {
-    const double a = 0.25 + 0.8 * j / M;  // markers around an outline, not symmetric about c
-    mx[j] = c[0] + 0.009 * std::cos(6.0 * a) + 0.002 * j / M;
-    my[j] = c[1] + 0.004 * std::sin(6.0 * a);
-    const double rx = mx[j] - c[0], ry = my[j] - c[1];
-    ux[j] = V[0] - w * ry;
-    uy[j] = V[1] + w * rx;
-    fx[j] = 1e-3 * std::sin(1.3 * j + 0.2);
-    fy[j] = 1e-3 * std::cos(0.7 * j - 0.4);
-    F[0] += fx[j];
-    F[1] += fy[j];
-    T += rx * fy[j] - ry * fx[j];
+TEST(Froude, PowerSumsGiveThePowerAlongAnyDirection) {
+  // random forces and velocities at 30 points: Σ (f·e)(u·e) from the three sums equals the direct
+  // sum for any unit e, the parts along e and its normal add up to Σ f·u, and hydro_sample's
+  // lateral power is the part along the normal of the heading
+  const int n = 30;
+  double fx[n], fy[n], ux[n], uy[n];
+  for (int j = 0; j < n; ++j) {
+    fx[j] = std::sin(1.3 * j + 0.2);
+    fy[j] = std::cos(0.7 * j - 0.4);
+    ux[j] = 0.3 * std::sin(2.1 * j + 1.0);
+    uy[j] = 0.2 * std::cos(1.9 * j);
   }
-  const double markers = fsi::hydro_sample(fx, fy, nullptr, ux, uy, nullptr, M, kPi).power_hydro_w;
-  const double om = w, Vx = V[0], Vy = V[1];
-  const double link = fsi::hydro_sample(&F[0], &F[1], &T, &Vx, &Vy, &om, 1, kPi).power_hydro_w;
-  const double without_rotation = fsi::hydro_sample(&F[0], &F[1], nullptr, &Vx, &Vy, nullptr, 1, kPi).power_hydro_w;
-  std::printf("link power: markers %.12e W, link %.12e W, link without T w %.12e W\n", markers, link, without_rotation);
-  EXPECT_NEAR(link, markers, 1e-15);
-  EXPECT_GT(std::abs(without_rotation - markers), 1e-3 * std::abs(markers));  // the term matters here
-  // a link turning in place against the fluid's resisting torque: P = −T ω > 0
-  const double zero = 0.0, tz = -2e-6, spin = 5.0;
-  EXPECT_NEAR(fsi::hydro_sample(&zero, &zero, &tz, &zero, &zero, &spin, 1, kPi).power_hydro_w, 1e-5, 1e-18);
-  EXPECT_THROW(fsi::hydro_sample(&zero, &zero, &tz, &zero, &zero, nullptr, 1, kPi), std::invalid_argument);
+  const fsi::PowerSums p = fsi::power_sums(fx, fy, ux, uy, n);
+  for (double a : {0.0, 0.4, 1.1, kPi, -2.5}) {
+    const double ex = std::cos(a), ey = std::sin(a);
+    double direct = 0.0, total = 0.0;
+    for (int j = 0; j < n; ++j) {
+      direct += (fx[j] * ex + fy[j] * ey) * (ux[j] * ex + uy[j] * ey);
+      total += fx[j] * ux[j] + fy[j] * uy[j];
+    }
+    EXPECT_NEAR(p.along(ex, ey), direct, 1e-13);
+    EXPECT_NEAR(p.along(ex, ey) + p.along(-ey, ex), total, 1e-13);
+    const fsi::HydroSample h = fsi::hydro_sample(fx, fy, n, a, p);
+    EXPECT_NEAR(h.power_lateral_w, -p.along(-ey, ex), 1e-13);
+    EXPECT_NEAR(h.power_hydro_w, -total, 1e-13);
+  }
+  EXPECT_GT(std::abs(p.xy), 0.01);  // the cross term matters here (0.045)
+  fsi::PowerSums q = p;
+  q.spin = 0.25;  // a rotation about a point of its own counts in the total and as lateral
+  EXPECT_NEAR(q.total(), p.total() + 0.25, 1e-15);
+  EXPECT_NEAR(fsi::hydro_sample(fx, fy, n, 0.4, q).power_lateral_w,
+              fsi::hydro_sample(fx, fy, n, 0.4, p).power_lateral_w - 0.25, 1e-15);
 }
 
 TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
   // N markers translate forward at U with lateral velocities w_i = W sin(ωt − k s_i); the fluid
   // resists the lateral motion with f_y,i = −c w_i, pushes the tail half forward with T0/(N/2)
   // each and the head half back with the same (self-propulsion: T = D = T0). Then
-  // P_hydro = −Σ f·u = c Σ w_i² (the axial terms cancel), whose mean over whole cycles is
-  // c N W²/2, so η = T0 U / (c N W²/2).
+  // P_lateral = c Σ w_i², whose mean over whole cycles is c N W²/2, and the axial terms cancel
+  // in P_hydro = −Σ f·u, which is P_lateral too. Borazjani & Sotiropoulos' (2008)
+  // η = T U/(T U + P_lateral) = T0 U/(T0 U + c N W²/2); T U/P_hydro would be T0 U/(c N W²/2).
   const int N = 50;
   const double U = 0.1, W = 0.05, c = 0.02, T0 = 1e-3, w = 4 * kPi, k = 2 * kPi / 0.1;
-  const double expect = T0 * U / (c * N * W * W / 2.0);
+  const double p_lat = c * N * W * W / 2.0;
+  const double expect = T0 * U / (T0 * U + p_lat);
   fsi::FroudeAccumulator fr(1.0);
   std::vector<double> fx(N), fy(N), ux(N, -U), uy(N);
   for (int step = 1; step <= 3000; ++step) {
@@ -96,24 +98,31 @@ TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
       fy[i] = -c * uy[i];
       fx[i] = (i < N / 2 ? +1.0 : -1.0) * T0 / (N / 2);  // +x is drag for heading −x
     }
-    fr.add(t, fsi::hydro_sample(fx.data(), fy.data(), nullptr, ux.data(), uy.data(), nullptr, N, kPi), U);
+    const fsi::PowerSums p = fsi::power_sums(fx.data(), fy.data(), ux.data(), uy.data(), N);
+    fr.add(t, fsi::hydro_sample(fx.data(), fy.data(), N, kPi, p), U);
   }
   const fsi::FroudeResult r = fr.result();
-  std::printf("constructed undulator: eta = %.9f (constructed %.9f)\n", r.froude_efficiency, expect);
+  std::printf("constructed undulator: eta = %.9f (constructed %.9f; T U/P_hydro would be %.3f)\n",
+              r.froude_efficiency, expect, T0 * U / p_lat);
   EXPECT_EQ(r.n_samples, 1000u);
   EXPECT_NEAR(r.thrust_mean_n, T0, 1e-15);
   EXPECT_NEAR(r.drag_mean_n, -T0, 1e-15);
+  EXPECT_NEAR(r.power_lateral_mean_w, p_lat, 1e-9 * p_lat);
+  EXPECT_NEAR(r.power_hydro_mean_w, p_lat, 1e-9 * p_lat);
   EXPECT_NEAR(r.froude_efficiency, expect, 1e-9 * expect);
+  EXPECT_LT(r.froude_efficiency, 1.0);
 }
 
 TEST(Froude, EfficiencyIsUndefinedWithoutPowerInput) {
-  EXPECT_TRUE(std::isnan(fsi::froude_efficiency(1.0, 0.1, 0.0)));
+  EXPECT_TRUE(std::isnan(fsi::froude_efficiency(0.0, 0.1, 0.0)));
+  EXPECT_TRUE(std::isnan(fsi::froude_efficiency(1.0, 0.1, -0.1)));
+  EXPECT_NEAR(fsi::froude_efficiency(1.0, 0.1, 0.0), 1.0, 1e-15);  // no lateral loss
   EXPECT_TRUE(std::isnan(fsi::FroudeAccumulator(1.0).result().froude_efficiency));
 }
 
-// an efficiency above 1 cannot be physical: the episode reports it (the warm-started forcing gave
-// 1.9–4.9 in the neutrally buoyant runs of COUPLING.md, "Resolution and step study"; 0.38–0.81
-// without it); NaN (no power) and negative values (an unsteady, decelerating fish) are not flagged
+// an efficiency above 1 needs a negative lateral power, the fluid driving the body's lateral
+// motion: the episode reports it; NaN (no power) and negative values (a fish going backwards) are
+// not flagged
 TEST(Froude, AnEfficiencyAboveOneIsReportedAsImplausible) {
   std::vector<double> m(fsi::episode_metrics().size(), std::nan(""));
   const auto k = static_cast<std::size_t>(fsi::metric_index("froude_efficiency"));

@@ -72,6 +72,7 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
     }
   }
   double worst_force = 0.0;
+  double worst_power = 0.0;
   for (int s = 0; s < steps; ++s) {
     for (int b = 0; b < nb; ++b) {
       const int n = M - 20 * b;
@@ -103,15 +104,21 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
     const auto& fg = gpu->group_forces();
     ASSERT_EQ(fc.size(), fg.size());
     worst_force = std::max(worst_force, max_rel(fc, fg));
+    const auto& pc = cpu->group_power();
+    const auto& pg = gpu->group_power();
+    ASSERT_EQ(pc.size(), pg.size());
+    worst_power = std::max(worst_power, max_rel(pc, pg));
   }
   double worst_field = 0.0;
   for (int b = 0; b < nb; ++b) {
     const lbm::Fields a = cpu->fields(b), c = gpu->fields(b);
     worst_field = std::max({worst_field, max_rel(a.rho, c.rho), max_rel(a.ux, c.ux), max_rel(a.uy, c.uy)});
   }
-  std::printf("[ibm cpu vs cuda] %d steps: max relative difference of group forces %.3g, of fields %.3g\n", steps,
-              worst_force, worst_field);
+  std::printf("[ibm cpu vs cuda] %d steps: max relative difference of group forces %.3g, of group power %.3g, of "
+              "fields %.3g\n",
+              steps, worst_force, worst_power, worst_field);
   EXPECT_LE(worst_force, 1e-5);
+  EXPECT_LE(worst_power, 1e-5);
   EXPECT_LE(worst_field, 1e-5);
 }
 

@@ -147,6 +147,70 @@ TEST(Ibm, SpreadConservesForceAndTorque) {
   EXPECT_NEAR(tt, -st, 1e-6 * std::fabs(st) + 1e-6);
 }
 
+// group_loads() gives the power sums of the fluid on each group, Pxx = Σ f_x u_x, Pyy = Σ f_y u_y,
+// Pxy = Σ (f_x u_y + f_y u_x), f = −F ds, u the markers' wanted velocities. A circle of 3 groups
+// whose groups 0 and 1 move rigidly (translation + rotation about their own torque points) and
+// whose group 2 markers move each their own way (like a joint arc): the sums equal the host
+// marker sums in every group, and, for the rigid groups only, the power Pxx + Pyy equals the link
+// form F·V + Tz·ω of the same call's force and torque (Σ f·(V + ω ẑ × r) = F·V + Tz ω)
+TEST(Ibm, GroupPowerIsTheMarkerSumAndTheLinkFormOnlyForRigidGroups) {
+  const int N = 120;
+  ibm::Forcing<ts::CpuExec> ib(1, 64, 64, N, ibm::IbOptions{});
+  Circle c = circle(N, 30.3f, 31.7f, 12.0f, 3);
+  const float V[3][2] = {{0.02f, -0.01f}, {-0.015f, 0.005f}, {0.0f, 0.0f}};
+  const float W[3] = {0.004f, -0.003f, 0.0f};
+  const float px[3] = {35.0f, 26.0f, 30.0f}, py[3] = {33.0f, 28.0f, 30.0f};
+  std::vector<float> u(N), v(N);
+  for (int j = 0; j < N; ++j) {
+    const int g = c.group[j];
+    if (g < 2) {  // rigid: u = V + ω ẑ × (x − p)
+      u[j] = V[g][0] - W[g] * (c.y[j] - py[g]);
+      v[j] = V[g][1] + W[g] * (c.x[j] - px[g]);
+    } else {  // each marker its own velocity
+      u[j] = 0.03f * std::sin(0.9f * j);
+      v[j] = 0.02f * std::cos(1.7f * j + 0.3f);
+    }
+  }
+  ib.set_layout(0, N, c.ds.data(), c.group.data(), 3);
+  ib.set_markers(0, c.x.data(), c.y.data(), u.data(), v.data());
+  for (int g = 0; g < 3; ++g) ib.set_torque_point(0, g, px[g], py[g]);
+  fill_box(ib, 0, [](int x, int y, float& rho, float& uu, float& vv) {
+    rho = 1.0f;
+    uu = 0.04f + 0.001f * y;
+    vv = -0.001f * x;
+  });
+  ib.solve();
+  std::vector<double> gf, gp;
+  ib.group_loads(gf, gp);
+  ASSERT_EQ(gf.size(), 9u);
+  ASSERT_EQ(gp.size(), 9u);
+  EXPECT_EQ(gf, ib.group_forces());
+  std::vector<float> Fx, Fy;
+  ib.marker_forces(Fx, Fy);
+  double host[3][3] = {};
+  for (int j = 0; j < N; ++j) {
+    const double fx = -static_cast<double>(Fx[j]) * c.ds[j], fy = -static_cast<double>(Fy[j]) * c.ds[j];
+    double* h = host[c.group[j]];
+    h[0] += fx * u[j];
+    h[1] += fy * v[j];
+    h[2] += fx * v[j] + fy * u[j];
+  }
+  for (int g = 0; g < 3; ++g) {
+    const double* p = &gp[g * 3];
+    const double power = p[0] + p[1];
+    const double link = gf[g * 3 + 0] * V[g][0] + gf[g * 3 + 1] * V[g][1] + gf[g * 3 + 2] * W[g];
+    std::printf("group %d: Pxx %.6e Pyy %.6e Pxy %.6e (host %.6e %.6e %.6e), power %.6e, link form %.6e (lu)\n", g,
+                p[0], p[1], p[2], host[g][0], host[g][1], host[g][2], power, link);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k], host[g][k], 1e-9 * std::fabs(host[g][k]) + 1e-12);
+    EXPECT_GT(std::fabs(power), 1e-5);
+    EXPECT_GT(std::fabs(p[2]), 1e-5);
+    if (g < 2)
+      EXPECT_NEAR(power, link, 1e-6 * std::fabs(power));
+    else  // the link form misses the non-rigid markers' work (here it is 0: V = ω = 0)
+      EXPECT_GT(std::fabs(power - link), 0.1 * std::fabs(power));
+  }
+}
+
 // markers that move with a uniform flow are already satisfied: the forcing adds nothing
 TEST(Ibm, UniformFlowPastCoMovingMarkersFeelsNoForce) {
   for (ibm::DeltaKind kind : {ibm::DeltaKind::peskin4, ibm::DeltaKind::roma3}) {
