@@ -403,6 +403,7 @@ int EpisodeBatch::size() const { return static_cast<int>(eps_.size()); }
 const BodyPort& EpisodeBatch::body(int b) const { return *eps_[static_cast<std::size_t>(b)].body; }
 const LinkLoadsSI& EpisodeBatch::last_loads(int b) const { return eps_[static_cast<std::size_t>(b)].loads; }
 const LinkLoadsSI& EpisodeBatch::last_fluid_loads(int b) const { return eps_[static_cast<std::size_t>(b)].fluid_loads; }
+const PowerSums& EpisodeBatch::last_power(int b) const { return eps_[static_cast<std::size_t>(b)].power; }
 const MarkerLayout& EpisodeBatch::layout(int b) const { return eps_[static_cast<std::size_t>(b)].layout; }
 
 double EpisodeBatch::body_fluid_mass_ratio(int b) const { return eps_[static_cast<std::size_t>(b)].mass_ratio; }
@@ -797,7 +798,8 @@ void EpisodeBatch::sample_metrics(Episode& e, int /*b*/, double t) {
     const auto n = static_cast<std::size_t>(nl);
     const LinkLoadsSI& f = e.fluid_loads;
     // thrust and drag from the links' forces; the powers from the marker sums of the same step
-    // (compute_loads), at the velocities the markers were forced with
+    // (compute_loads), at the velocities the markers were forced with (t_n in the explicit
+    // coupling, whose body has stepped to t_{n+1} since; U below is at t_{n+1})
     const HydroSample h = hydro_sample(f.fx_n.data(), f.fy_n.data(), n, e.heading0, e.power);
     const double u_fwd = cu * std::cos(e.heading0) + cv * std::sin(e.heading0);
     e.froude->add(t, h, u_fwd);

@@ -68,10 +68,11 @@ const std::vector<sweep::MetricSpec>& episode_metrics();
 int metric_index(const std::string& name);  // −1 if unknown
 
 // physically impossible values among an episode's metrics (aligned with episode_metrics()), one
-// message each, empty when none: a Froude efficiency above 1 (useful thrust power larger than the
-// power given to the fluid) is what the warm-started forcing's spurious link loads produce
-// (COUPLING.md, "Resolution and step study of the calibrated trout"). EpisodeBatch appends them to
-// the message of an ok episode ("warning: ...").
+// message each, empty when none: a Froude efficiency above 1, which needs a negative lateral power
+// (the fluid driving the body's lateral motion); spurious IB link loads, such as the warm-started
+// forcing's, are the suspected cause (COUPLING.md, "Resolution and step study of the calibrated
+// trout", measured with the efficiency of before 0.8.1). EpisodeBatch appends them to the message
+// of an ok episode ("warning: ...").
 std::vector<std::string> implausible_metrics(const std::vector<double>& metrics);
 
 // where the snout starts, in the world frame of the fluid (node (0, 0) at the origin) [m]
@@ -109,6 +110,9 @@ class EpisodeBatch {
   // the loads the body got in the last step: relaxed (explicit), the converged fluid loads (implicit)
   const LinkLoadsSI& last_loads(int b) const;
   const LinkLoadsSI& last_fluid_loads(int b) const;  // the fluid's loads of the last step, before relaxation
+  // the power sums of the fluid's forces on the body's markers in the last step, at the velocities
+  // they were forced with, with the inner fluid's part (metrics_efficiency.h) [W]
+  const PowerSums& last_power(int b) const;
   // the IB force on the fluid in the last step, summed over all markers of b [N] (SI)
   void ib_force_on_fluid(int b, double& fx_n, double& fy_n) const;
   const MarkerLayout& layout(int b) const;

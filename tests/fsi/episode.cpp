@@ -121,6 +121,50 @@ TEST(Coupling, TheRelaxedLoadsGiveTheBodyTheFluidsImpulseLateByOneFilterLag) {
   EXPECT_LT(worst, 1e-12 * scale);
 }
 
+TEST(Coupling, TheMarkersPowerIsTheLinksPowerWhereTheMarkersMoveWithTheirLinks) {
+  // The episode's hydrodynamic power is the marker sum Σ f·u of the forcing (FluidBatch::
+  // group_power) plus the inner fluid's part, in SI units (EpisodeBatch::last_power). On a rigid
+  // link it equals the link form Σ (F·V + T_z ω) of the same loads (metrics_efficiency.h); only the
+  // joints' markers move otherwise. The implicit coupling's loads and the body after the step are
+  // of the same iterate (t_{n+1}), so the two forms can be compared step by step. In the first
+  // 0.15 s at 40 lu/L the joints barely bend, so they agree closely (measured: 1.3e-4 of the
+  // largest step power, 0.07 % summed): this checks the episode's wiring — units, signs, the
+  // group indexing, the inner fluid's part — which a slip would miss by orders of magnitude. What
+  // the link form misses on non-rigid markers is Ibm.GroupPowerIsTheMarkerSumAndTheLinkForm...
+  // The marker sums' axial and lateral parts add up to the total.
+  auto c = coarse(0.15);
+  c.coupling = fsi::Coupling::implicit;
+  std::vector<std::unique_ptr<fsi::BodyPort>> bodies;
+  bodies.push_back(trout(c));
+  fsi::EpisodeBatch batch(c, std::move(bodies), {fsi::EpisodeDrive{muscle::parse_mode("1-1-250")}});
+  const int nl = batch.body(0).links();
+  double sum_m = 0.0, sum_l = 0.0, worst = 0.0, scale = 0.0, split = 0.0;
+  int n = 0;
+  while (batch.step()) {
+    const fsi::LinkLoadsSI& f = batch.last_fluid_loads(0);
+    double link = 0.0;
+    for (int i = 0; i < nl; ++i) {
+      const fsi::LinkState l = batch.body(0).link(i);
+      link += f.fx_n[i] * l.vx_m_s + f.fy_n[i] * l.vy_m_s + f.tz_nm[i] * l.omega_rad_s;
+    }
+    const fsi::PowerSums& p = batch.last_power(0);
+    sum_m += p.total();
+    sum_l += link;
+    worst = std::max(worst, std::abs(p.total() - link));
+    scale = std::max(scale, std::abs(link));
+    split = std::max(split, std::abs(p.along(-1.0, 0.0) + p.along(0.0, 1.0) + p.spin - p.total()));
+    ++n;
+  }
+  std::printf("%d steps: sum of the marker power %.5e W, of the link form %.5e W; largest step difference %.3e of "
+              "%.3e W\n",
+              n, sum_m, sum_l, worst, scale);
+  ASSERT_EQ(batch.results()[0].status, sweep::Status::ok) << batch.results()[0].message;
+  EXPECT_GT(scale, 1e-6);
+  EXPECT_LT(worst, 1e-3 * scale);
+  EXPECT_NEAR(sum_m, sum_l, 5e-3 * std::abs(sum_l));
+  EXPECT_LT(split, 1e-12 * scale);
+}
+
 TEST(Coupling, IbForceOnFluidIsTheFluidMomentumRate) {
   // Newton's third law through the fluid: the impulse the IB gives the fluid, J_n = Σ_{k≤n}
   // F_IB,k Δt, is the change of the fluid's total momentum Σ ρu while the pressure waves have

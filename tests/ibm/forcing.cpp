@@ -157,18 +157,18 @@ TEST(Ibm, GroupPowerIsTheMarkerSumAndTheLinkFormOnlyForRigidGroups) {
   const int N = 120;
   ibm::Forcing<ts::CpuExec> ib(1, 64, 64, N, ibm::IbOptions{});
   Circle c = circle(N, 30.3f, 31.7f, 12.0f, 3);
-  const float V[3][2] = {{0.02f, -0.01f}, {-0.015f, 0.005f}, {0.0f, 0.0f}};
-  const float W[3] = {0.004f, -0.003f, 0.0f};
+  const float V[3][2] = {{0.02f, -0.01f}, {-0.015f, 0.005f}, {0.01f, 0.012f}};
+  const float W[3] = {0.004f, -0.003f, 0.002f};
   const float px[3] = {35.0f, 26.0f, 30.0f}, py[3] = {33.0f, 28.0f, 30.0f};
   std::vector<float> u(N), v(N);
   for (int j = 0; j < N; ++j) {
     const int g = c.group[j];
-    if (g < 2) {  // rigid: u = V + ω ẑ × (x − p)
-      u[j] = V[g][0] - W[g] * (c.y[j] - py[g]);
-      v[j] = V[g][1] + W[g] * (c.x[j] - px[g]);
-    } else {  // each marker its own velocity
-      u[j] = 0.03f * std::sin(0.9f * j);
-      v[j] = 0.02f * std::cos(1.7f * j + 0.3f);
+    // rigid: u = V + ω ẑ × (x − p); group 2 adds to that a velocity of each marker's own
+    u[j] = V[g][0] - W[g] * (c.y[j] - py[g]);
+    v[j] = V[g][1] + W[g] * (c.x[j] - px[g]);
+    if (g == 2) {
+      u[j] += 0.03f * std::sin(0.9f * j);
+      v[j] += 0.02f * std::cos(1.7f * j + 0.3f);
     }
   }
   ib.set_layout(0, N, c.ds.data(), c.group.data(), 3);
@@ -206,7 +206,7 @@ TEST(Ibm, GroupPowerIsTheMarkerSumAndTheLinkFormOnlyForRigidGroups) {
     EXPECT_GT(std::fabs(p[2]), 1e-5);
     if (g < 2)
       EXPECT_NEAR(power, link, 1e-6 * std::fabs(power));
-    else  // the link form misses the non-rigid markers' work (here it is 0: V = ω = 0)
+    else  // the link form misses the work of the markers' own motion
       EXPECT_GT(std::fabs(power - link), 0.1 * std::fabs(power));
   }
 }
