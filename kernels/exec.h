@@ -75,6 +75,16 @@ TS_HD TS_FORCEINLINE void atomic_add(double* addr, double v) {
   *addr += v;
 #endif
 }
+// 64-bit integer add (wraps modulo 2^64, so two's-complement signed sums come out right):
+// integer addition is associative, so the result does not depend on the order of the adds
+TS_HD TS_FORCEINLINE void atomic_add(unsigned long long* addr, unsigned long long v) {
+#if defined(__CUDA_ARCH__)
+  atomicAdd(addr, v);
+#else
+#pragma omp atomic
+  *addr += v;
+#endif
+}
 
 // An owning array in the memory of an execution policy (host for CpuExec, device for CudaExec).
 template <class T, class Exec>

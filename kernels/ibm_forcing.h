@@ -15,11 +15,11 @@
 // ΔF = 2ρ (U_wanted − U) at each marker (Wu & Shu 2009, eq. 20, uses the same 2ρ/δt factor;
 // iterated as in Wang, Fan & Luo 2008 and Kang & Hassan 2011).
 //
-// Spreading from many markers to shared nodes: on the GPU every marker adds with atomics; on the
-// CPU (the reference) one thread per domain walks that domain's markers in order, which makes
-// the CPU result deterministic.
+// Spreading from many markers to shared nodes is deterministic on both backends: ordered on the
+// CPU (the reference), fixed-point integer atomics on the GPU (see "Spreading" below).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "kernels/exec.h"
@@ -91,9 +91,10 @@ TS_HD inline Interpolated interpolate_at(const BoxView& bx, int b, DeltaKind kin
   return {U, V, R};
 }
 
-// add a point force (Fx, Fy)·ds at (X, Y) to the box force density with the kernel's weights
-TS_HD inline void spread_at(const BoxView& bx, int b, DeltaKind kind, float X, float Y, float Fx, float Fy,
-                            bool atomic) {
+// call add(n, w) for each box node n (index into the box arrays) in the kernel support of (X, Y)
+// with its weight w, skipping nodes outside the lattice or the domain's box
+template <class Add>
+TS_HD inline void for_support(const BoxView& bx, int b, DeltaKind kind, float X, float Y, const Add& add) {
   const Stencil1 sx = stencil(kind, X);
   const Stencil1 sy = stencil(kind, Y);
   const int ox = bx.ox[b], oy = bx.oy[b], w = bx.w[b], h = bx.h[b];
@@ -107,15 +108,7 @@ TS_HD inline void spread_at(const BoxView& bx, int b, DeltaKind kind, float X, f
       const int gx = sx.i0 + jx;
       const int lx = gx - ox;
       if (sx.w[jx] == 0.0f || gx < 0 || gx >= nx || lx < 0 || lx >= w) continue;
-      const std::int64_t n = base + static_cast<std::int64_t>(ly) * w + lx;
-      const float wt = sx.w[jx] * sy.w[jy];
-      if (atomic) {
-        ts::atomic_add(&bx.fx[n], wt * Fx);
-        ts::atomic_add(&bx.fy[n], wt * Fy);
-      } else {
-        bx.fx[n] += wt * Fx;
-        bx.fy[n] += wt * Fy;
-      }
+      add(base + static_cast<std::int64_t>(ly) * w + lx, sx.w[jx] * sy.w[jy]);
     }
   }
 }
@@ -144,25 +137,114 @@ struct CorrectMarkers {
   }
 };
 
-// spread ΔF·ds (or, with `total`, F·ds) of one marker (index = b*M + j), with atomics (GPU)
-struct SpreadMarker {
+// ---- Spreading. Many markers add to the same box nodes. Two ways, both deterministic:
+//
+// ordered      one thread per domain walks that domain's markers in order and adds in float
+//              (the CPU reference; domains own disjoint boxes, so no two threads touch a node).
+// fixed point  one thread per marker; each contribution w·F·ds is rounded to a multiple of
+//              2^-kFixedBits (lattice force density) and added with 64-bit integer atomics to an
+//              accumulator per box node; ResolveFixed then adds the sums to f in float. Integer
+//              addition is associative, so a node's sum is the same in whatever order the
+//              threads run, which float atomics do not give (fixed-point force accumulation as in
+//              GPU molecular dynamics: Le Grand, Götz & Walker, "SPFP: speed without compromise",
+//              Comput. Phys. Commun. 184 (2013) 374). The GPU's default.
+//
+// Fixed-point range: with kFixedBits = 40 the resolution is 2^-40 ≈ 9.1e-13 and a node's sum
+// may reach ±2^23 ≈ 8.4e6; a contribution that is not finite or exceeds kFixedLimit (far beyond
+// any force a stable lattice carries) marks the domain, and ResolveFixed sets that domain's box
+// force to NaN, so that a diverging domain fails as it does on the CPU instead of wrapping.
+constexpr int kFixedBits = 40;
+constexpr float kFixedLimit = 65536.0f;
+
+TS_HD TS_FORCEINLINE unsigned long long to_fixed(float v) {
+  const double scaled = static_cast<double>(v) * static_cast<double>(1ull << kFixedBits);
+#if defined(__CUDA_ARCH__)
+  return static_cast<unsigned long long>(__double2ll_rn(scaled));
+#else
+  return static_cast<unsigned long long>(std::llrint(scaled));  // to nearest, ties to even, as on the GPU
+#endif
+}
+TS_HD TS_FORCEINLINE float from_fixed(unsigned long long q) {
+  return static_cast<float>(static_cast<double>(static_cast<long long>(q)) /
+                            static_cast<double>(1ull << kFixedBits));
+}
+
+// the fixed-point accumulators: per box node (the box's indexing) and a flag per domain
+struct FixedView {
+  unsigned long long* qx;
+  unsigned long long* qy;
+  unsigned long long* bad;  // per domain: > 0 when a contribution was out of range
+};
+
+struct AddFloat {
+  float* fx;
+  float* fy;
+  float Fx, Fy;
+  TS_HD void operator()(std::int64_t n, float w) const {
+    fx[n] += w * Fx;
+    fy[n] += w * Fy;
+  }
+};
+struct AddFixed {
+  FixedView q;
+  float Fx, Fy;
+  TS_HD void operator()(std::int64_t n, float w) const {
+    ts::atomic_add(&q.qx[n], to_fixed(w * Fx));
+    ts::atomic_add(&q.qy[n], to_fixed(w * Fy));
+  }
+};
+
+// the force (Fx, Fy)·ds that marker i spreads: ΔF·ds, or with `total` F·ds
+TS_HD TS_FORCEINLINE void spread_force(const MarkerView& mk, std::int64_t i, bool total, float& fx, float& fy) {
+  const float s = mk.ds[i];
+  fx = (total ? mk.Fx[i] : mk.dFx[i]) * s;
+  fy = (total ? mk.Fy[i] : mk.dFy[i]) * s;
+}
+
+// fixed point: one marker (index = b*M + j)
+struct SpreadMarkerFixed {
   MarkerView mk;
   BoxView bx;
+  FixedView q;
   DeltaKind kind;
   bool total;
   TS_HD void operator()(std::int64_t i) const {
     const int b = static_cast<int>(i / mk.capacity);
     const int j = static_cast<int>(i % mk.capacity);
     if (j >= mk.count[b]) return;
-    const float s = mk.ds[i];
-    const float fx = total ? mk.Fx[i] : mk.dFx[i];
-    const float fy = total ? mk.Fy[i] : mk.dFy[i];
-    spread_at(bx, b, kind, mk.x[i], mk.y[i], fx * s, fy * s, true);
+    float fx, fy;
+    spread_force(mk, i, total, fx, fy);
+    // |w| ≤ 1, so the marker's force bounds each of its contributions
+    if (!(fabsf(fx) <= kFixedLimit) || !(fabsf(fy) <= kFixedLimit)) {  // also catches NaN
+      ts::atomic_add(&q.bad[b], 1ull);
+      return;
+    }
+    for_support(bx, b, kind, mk.x[i], mk.y[i], AddFixed{q, fx, fy});
   }
 };
 
-// the same, one thread per domain walking its markers in order (the deterministic CPU path;
-// domains own disjoint boxes, so no two threads touch the same node)
+// fixed point: add the sums to f and zero the accumulators (index = b*max_area + n, n < w*h)
+struct ResolveFixed {
+  BoxView bx;
+  FixedView q;
+  std::int64_t max_area;
+  TS_HD void operator()(std::int64_t i) const {
+    const int b = static_cast<int>(i / max_area);
+    const std::int64_t n = i % max_area;
+    if (n >= static_cast<std::int64_t>(bx.w[b]) * bx.h[b]) return;
+    const std::int64_t k = b * bx.capacity + n;
+    if (q.bad[b] != 0ull) {
+      bx.fx[k] = bx.fy[k] = NAN;
+    } else {
+      bx.fx[k] += from_fixed(q.qx[k]);
+      bx.fy[k] += from_fixed(q.qy[k]);
+    }
+    q.qx[k] = 0ull;
+    q.qy[k] = 0ull;
+  }
+};
+
+// ordered: one thread per domain walking its markers in order
 struct SpreadDomain {
   MarkerView mk;
   BoxView bx;
@@ -172,10 +254,9 @@ struct SpreadDomain {
     const int n = mk.count[b];
     for (int j = 0; j < n; ++j) {
       const std::int64_t i = b * mk.capacity + j;
-      const float s = mk.ds[i];
-      const float fx = total ? mk.Fx[i] : mk.dFx[i];
-      const float fy = total ? mk.Fy[i] : mk.dFy[i];
-      spread_at(bx, static_cast<int>(b), kind, mk.x[i], mk.y[i], fx * s, fy * s, false);
+      float fx, fy;
+      spread_force(mk, i, total, fx, fy);
+      for_support(bx, static_cast<int>(b), kind, mk.x[i], mk.y[i], AddFloat{bx.fx, bx.fy, fx, fy});
     }
   }
 };
@@ -197,16 +278,19 @@ struct InterpolateMarkers {
   }
 };
 
-// zero the force density of every domain's box (index = b*max_area + n, n < w*h)
+// zero the force density of every domain's box (index = b*max_area + n, n < w*h) and, where
+// `bad` is given, each domain's fixed-point range flag
 struct ZeroBox {
   BoxView bx;
   std::int64_t max_area;
+  unsigned long long* bad = nullptr;
   TS_HD void operator()(std::int64_t i) const {
     const int b = static_cast<int>(i / max_area);
     const std::int64_t n = i % max_area;
     if (n >= static_cast<std::int64_t>(bx.w[b]) * bx.h[b]) return;
     bx.fx[b * bx.capacity + n] = 0.0f;
     bx.fy[b * bx.capacity + n] = 0.0f;
+    if (bad != nullptr && n == 0) bad[b] = 0ull;
   }
 };
 

@@ -40,10 +40,15 @@
 
 namespace ibm {
 
+// how markers add to shared box nodes (kernels/ibm_forcing.h, "Spreading"); both are
+// deterministic. automatic: ordered on the CPU, fixed_point on the GPU.
+enum class Spreading { automatic, ordered, fixed_point };
+
 struct IbOptions {
   DeltaKind kernel = DeltaKind::peskin4;
   int iterations = 4;      // multi-direct forcing iterations per step
   bool warm_start = true;  // start each step from the previous marker forces
+  Spreading spreading = Spreading::automatic;
 };
 
 // the rectangle of nodes of one domain's force box
@@ -138,6 +143,8 @@ class Forcing {
   ts::Buffer<int, Exec> group_, count_;
   ts::Buffer<int, Exec> ox_, oy_, w_, h_;
   ts::Buffer<float, Exec> rho_, ux_, uy_, fx_, fy_;
+  bool fixed_ = false;  // fixed-point spreading (resolved from opt_.spreading)
+  ts::Buffer<unsigned long long, Exec> qx_, qy_, bad_;  // its accumulators (empty when ordered)
   ts::Buffer<float, Exec> dcx_, dcy_;
   ts::Buffer<double, Exec> gsum_;
   ts::Buffer<float, Exec> iu_, iv_;

@@ -57,6 +57,16 @@ Forcing<Exec>::Forcing(int domains, int nx, int ny, int marker_capacity, IbOptio
   dcx_.resize(B_);
   dcy_.resize(B_);
   gsum_.resize(static_cast<std::size_t>(B_) * 6);
+  fixed_ = opt_.spreading == Spreading::fixed_point ||
+           (opt_.spreading == Spreading::automatic && !std::is_same_v<Exec, ts::CpuExec>);
+  if (fixed_) {
+    for (auto* q : {&qx_, &qy_}) {
+      q->resize(nb);
+      q->zero();
+    }
+    bad_.resize(B_);
+    bad_.zero();
+  }
 }
 
 template <class Exec>
@@ -194,11 +204,14 @@ MarkerView Forcing<Exec>::markers() {
 
 template <class Exec>
 void Forcing<Exec>::spread(bool total) {
-  if constexpr (std::is_same_v<Exec, ts::CpuExec>) {
+  if (!fixed_) {
     Exec::for_each(B_, SpreadDomain{markers(), box(), opt_.kernel, total});
-  } else {
-    Exec::for_each(static_cast<ts::index_t>(B_) * M_, SpreadMarker{markers(), box(), opt_.kernel, total});
+    return;
   }
+  const FixedView q{qx_.data(), qy_.data(), bad_.data()};
+  Exec::for_each(static_cast<ts::index_t>(B_) * M_, SpreadMarkerFixed{markers(), box(), q, opt_.kernel, total});
+  const std::int64_t area = max_area();
+  Exec::for_each(static_cast<ts::index_t>(B_) * area, ResolveFixed{box(), q, area});
 }
 
 template <class Exec>
@@ -211,7 +224,7 @@ std::int64_t Forcing<Exec>::max_area() const {
 template <class Exec>
 void Forcing<Exec>::solve() {
   const std::int64_t area = max_area();
-  Exec::for_each(static_cast<ts::index_t>(B_) * area, ZeroBox{box(), area});
+  Exec::for_each(static_cast<ts::index_t>(B_) * area, ZeroBox{box(), area, fixed_ ? bad_.data() : nullptr});
   if (opt_.warm_start) {
     spread(true);
   } else {

@@ -1,7 +1,7 @@
 // The immersed-boundary fluid batch on CUDA against the CPU reference: the same random marker
 // sets (moving every step; new weights in the later steps, some forces reset) in the same random
-// initial fields give the same fields and group forces within 1e-5 relative (GPU spreading uses
-// atomics, which changes the summation order).
+// initial fields give the same fields and group forces within 1e-5 relative; two CUDA runs give
+// the same bits (fixed-point spreading, kernels/ibm_forcing.h).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -44,19 +44,19 @@ lbm::BatchConfig random_batch(int nb, int nx, int ny, std::mt19937& rng) {
 
 using ibm_test::max_rel;
 
-TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
-  if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
-  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
-  std::mt19937 rng(2024);
-  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
-  ibm::FluidOptions fo;
-  fo.marker_capacity = M;
-  auto cpu = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
-  auto gpu = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
-  // per domain: random markers in a 30 x 30 patch (many share nodes), 3 groups
+// what the random-marker run leaves: per step the group forces and power, at the end the fields
+struct RunResult {
+  std::vector<std::vector<double>> forces, power;
+  std::vector<lbm::Fields> fields;
+};
+
+// the same random marker sets (moving every step; new weights in the later steps, some forces
+// reset) in the same random initial fields, driven identically in every batch of `runs`
+std::vector<RunResult> random_marker_runs(const std::vector<ibm::FluidBatch*>& runs, int nb, int M, int steps,
+                                          std::mt19937& rng) {
   std::uniform_real_distribution<float> pos(0.0f, 30.0f), vel(-0.02f, 0.02f), ds(0.4f, 1.0f);
   std::vector<std::vector<float>> x(nb), y(nb);
-  for (int b = 0; b < nb; ++b) {
+  for (int b = 0; b < nb; ++b) {  // per domain: random markers in a 30 x 30 patch (many share nodes), 3 groups
     const int n = M - 20 * b;
     std::vector<float> w(n);
     std::vector<int> g(n);
@@ -66,13 +66,12 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
       w[j] = ds(rng);
       g[j] = j % 3;
     }
-    for (auto* f : {cpu.get(), gpu.get()}) {
+    for (auto* f : runs) {
       f->set_layout(b, n, w.data(), g.data(), 3);
       for (int k = 0; k < 3; ++k) f->set_torque_point(b, k, 45.0f, 32.0f);
     }
   }
-  double worst_force = 0.0;
-  double worst_power = 0.0;
+  std::vector<RunResult> out(runs.size());
   for (int s = 0; s < steps; ++s) {
     for (int b = 0; b < nb; ++b) {
       const int n = M - 20 * b;
@@ -85,53 +84,106 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
       }
       // from step 10 on, new weights every step, some of them 0 (a bending body's joint arcs,
       // FluidBatch::set_weights, which keeps the warm start)
-      if (s >= 10) {
-        std::vector<float> w(n);
+      std::vector<float> w(n);
+      if (s >= 10)
         for (int j = 0; j < n; ++j) w[j] = j % 7 == 0 ? 0.0f : ds(rng);
-        cpu->set_weights(b, w.data());
-        gpu->set_weights(b, w.data());
+      for (auto* f : runs) {
+        if (s >= 10) f->set_weights(b, w.data());
+        if (s % 5 == 4) f->reset_forces(b, 10, 15);  // and some markers start again from zero force
+        f->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());
       }
-      if (s % 5 == 4) {  // and some markers start again from zero force
-        cpu->reset_forces(b, 10, 15);
-        gpu->reset_forces(b, 10, 15);
-      }
-      cpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());
-      gpu->set_markers(b, x[b].data(), y[b].data(), u.data(), v.data());
     }
-    cpu->step();
-    gpu->step();
-    const auto& fc = cpu->group_forces();
-    const auto& fg = gpu->group_forces();
-    ASSERT_EQ(fc.size(), fg.size());
-    worst_force = std::max(worst_force, max_rel(fc, fg));
-    const auto& pc = cpu->group_power();
-    const auto& pg = gpu->group_power();
-    ASSERT_EQ(pc.size(), pg.size());
-    worst_power = std::max(worst_power, max_rel(pc, pg));
+    for (std::size_t r = 0; r < runs.size(); ++r) {
+      runs[r]->step();
+      out[r].forces.push_back(runs[r]->group_forces());
+      out[r].power.push_back(runs[r]->group_power());
+    }
   }
-  double worst_field = 0.0;
-  for (int b = 0; b < nb; ++b) {
-    const lbm::Fields a = cpu->fields(b), c = gpu->fields(b);
-    worst_field = std::max({worst_field, max_rel(a.rho, c.rho), max_rel(a.ux, c.ux), max_rel(a.uy, c.uy)});
+  for (std::size_t r = 0; r < runs.size(); ++r)
+    for (int b = 0; b < nb; ++b) out[r].fields.push_back(runs[r]->fields(b));
+  return out;
+}
+
+struct Difference {
+  double force = 0.0, power = 0.0, field = 0.0;
+};
+Difference difference(const RunResult& a, const RunResult& c) {
+  Difference d;
+  for (std::size_t s = 0; s < a.forces.size(); ++s) {
+    EXPECT_EQ(a.forces[s].size(), c.forces[s].size());
+    EXPECT_EQ(a.power[s].size(), c.power[s].size());
+    d.force = std::max(d.force, max_rel(a.forces[s], c.forces[s]));
+    d.power = std::max(d.power, max_rel(a.power[s], c.power[s]));
   }
+  for (std::size_t b = 0; b < a.fields.size(); ++b) {
+    const lbm::Fields& p = a.fields[b];
+    const lbm::Fields& q = c.fields[b];
+    d.field = std::max({d.field, max_rel(p.rho, q.rho), max_rel(p.ux, q.ux), max_rel(p.uy, q.uy)});
+  }
+  return d;
+}
+
+// CUDA (fixed-point spreading) against the CPU reference (ordered float spreading): the same
+// within 1e-5 relative; what differs is the summation's rounding, not the order of atomics
+TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
+  if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
+  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
+  std::mt19937 rng(2024);
+  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
+  ibm::FluidOptions fo;
+  fo.marker_capacity = M;
+  auto cpu = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
+  auto gpu = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
+  const std::vector<RunResult> r = random_marker_runs({cpu.get(), gpu.get()}, nb, M, steps, rng);
+  const Difference d = difference(r[0], r[1]);
   std::printf("[ibm cpu vs cuda] %d steps: max relative difference of group forces %.3g, of group power %.3g, of "
               "fields %.3g\n",
-              steps, worst_force, worst_power, worst_field);
-  EXPECT_LE(worst_force, 1e-5);
-  EXPECT_LE(worst_power, 1e-5);
-  EXPECT_LE(worst_field, 1e-5);
+              steps, d.force, d.power, d.field);
+  EXPECT_LE(d.force, 1e-5);
+  EXPECT_LE(d.power, 1e-5);
+  EXPECT_LE(d.field, 1e-5);
+}
+
+// Results must be reproducible for the same inputs and backend: two CUDA runs of the random
+// marker sets give the same bits (fixed-point spreading; float atomics did not), and the
+// ordered spreading run on the GPU (one thread per domain) agrees with them to rounding
+TEST(IbmGpu, CudaRunsAreBitwiseReproducible) {
+  if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
+  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
+  std::mt19937 rng(2025);
+  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
+  ibm::FluidOptions fo;
+  fo.marker_capacity = M;
+  auto g1 = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
+  auto g2 = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
+  ibm::FluidOptions fo_ordered = fo;
+  fo_ordered.ib.spreading = ibm::Spreading::ordered;
+  auto go = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo_ordered);
+  const std::vector<RunResult> r = random_marker_runs({g1.get(), g2.get(), go.get()}, nb, M, steps, rng);
+  const Difference same = difference(r[0], r[1]);
+  const Difference ordered = difference(r[0], r[2]);
+  std::printf("[ibm cuda] two runs: forces %.3g, power %.3g, fields %.3g; fixed point vs ordered on the GPU: "
+              "forces %.3g, power %.3g, fields %.3g\n",
+              same.force, same.power, same.field, ordered.force, ordered.power, ordered.field);
+  EXPECT_EQ(same.force, 0.0);
+  EXPECT_EQ(same.power, 0.0);
+  EXPECT_EQ(same.field, 0.0);
+  EXPECT_LE(ordered.force, 1e-5);
+  EXPECT_LE(ordered.power, 1e-5);
+  EXPECT_LE(ordered.field, 1e-5);
 }
 
 // force() repeated within one step on the device (the implicit coupling's sub-iterations,
-// tests/ibm/repeat_force.h): the same answer for the same markers up to the atomics' order
+// tests/ibm/repeat_force.h): the same answer for the same markers, to the bit as on the CPU
+// (fixed-point spreading)
 TEST(IbmGpu, RepeatedForceDependsOnTheMarkersOnly) {
   if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
   const ibm_test::RepeatForceResult r = ibm_test::repeat_force(ibm::Backend::cuda);
   std::printf("[ibm cuda] repeat: same markers %.3g, other markers %.3g, fields %.3g\n", r.same_markers, r.other_markers,
               r.fields);
-  EXPECT_LE(r.same_markers, 1e-5);
+  EXPECT_EQ(r.same_markers, 0.0);
   EXPECT_GT(r.other_markers, 0.1);
-  EXPECT_LE(r.fields, 1e-5);
+  EXPECT_EQ(r.fields, 0.0);
 }
 
 // the wake metrics' row sums formed on the device (FluidBatch::wake_row_sums, kernels/
