@@ -124,7 +124,8 @@ class Forcing {
 
  private:
   void upload_rects();
-  void spread(bool total);
+  // spread ΔF·ds (F·ds with `total`); area = max_area() of this solve
+  void spread(bool total, std::int64_t area);
 
   int B_, nx_, ny_, M_;
   IbOptions opt_;

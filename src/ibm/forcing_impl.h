@@ -203,14 +203,13 @@ MarkerView Forcing<Exec>::markers() {
 }
 
 template <class Exec>
-void Forcing<Exec>::spread(bool total) {
+void Forcing<Exec>::spread(bool total, std::int64_t area) {
   if (!fixed_) {
     Exec::for_each(B_, SpreadDomain{markers(), box(), opt_.kernel, total});
     return;
   }
   const FixedView q{qx_.data(), qy_.data(), bad_.data()};
   Exec::for_each(static_cast<ts::index_t>(B_) * M_, SpreadMarkerFixed{markers(), box(), q, opt_.kernel, total});
-  const std::int64_t area = max_area();
   Exec::for_each(static_cast<ts::index_t>(B_) * area, ResolveFixed{box(), q, area});
 }
 
@@ -226,7 +225,7 @@ void Forcing<Exec>::solve() {
   const std::int64_t area = max_area();
   Exec::for_each(static_cast<ts::index_t>(B_) * area, ZeroBox{box(), area, fixed_ ? bad_.data() : nullptr});
   if (opt_.warm_start) {
-    spread(true);
+    spread(true, area);
   } else {
     Fx_.zero();
     Fy_.zero();
@@ -234,7 +233,7 @@ void Forcing<Exec>::solve() {
   const ts::index_t nm = static_cast<ts::index_t>(B_) * M_;
   for (int k = 0; k < opt_.iterations; ++k) {
     Exec::for_each(nm, CorrectMarkers{markers(), box(), opt_.kernel, k == 0});
-    spread(false);
+    spread(false, area);
   }
 }
 

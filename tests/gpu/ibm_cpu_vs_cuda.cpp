@@ -19,25 +19,21 @@ using ibm_test::difference;
 using ibm_test::Difference;
 using ibm_test::max_rel;
 using ibm_test::random_batch;
-using ibm_test::random_marker_runs;
+using ibm_test::RandomMarkerCase;
 using ibm_test::RunResult;
 
 // CUDA (fixed-point spreading) against the CPU reference (ordered float spreading): the same
 // within 1e-5 relative; what differs is the summation's rounding, not the order of atomics
 TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
   if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
-  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
-  std::mt19937 rng(2024);
-  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
-  ibm::FluidOptions fo;
-  fo.marker_capacity = M;
-  auto cpu = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
-  auto gpu = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
-  const std::vector<RunResult> r = random_marker_runs({cpu.get(), gpu.get()}, nb, M, steps, rng);
+  RandomMarkerCase c(2024);
+  auto cpu = ibm::FluidBatch::create(ibm::Backend::cpu, c.cfg, c.fo);
+  auto gpu = ibm::FluidBatch::create(ibm::Backend::cuda, c.cfg, c.fo);
+  const std::vector<RunResult> r = c.run({cpu.get(), gpu.get()});
   const Difference d = difference(r[0], r[1]);
   std::printf("[ibm cpu vs cuda] %d steps: max relative difference of group forces %.3g, of group power %.3g, of "
               "fields %.3g\n",
-              steps, d.force, d.power, d.field);
+              c.steps, d.force, d.power, d.field);
   EXPECT_LE(d.force, 1e-5);
   EXPECT_LE(d.power, 1e-5);
   EXPECT_LE(d.field, 1e-5);
@@ -48,17 +44,13 @@ TEST(IbmGpu, CpuAndCudaAgreeOnRandomMarkerSets) {
 // ordered spreading run on the GPU (one thread per domain) agrees with them to rounding
 TEST(IbmGpu, CudaRunsAreBitwiseReproducible) {
   if (!ibm::cuda_available()) GTEST_SKIP() << "no CUDA device";
-  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
-  std::mt19937 rng(2025);
-  const lbm::BatchConfig cfg = random_batch(nb, nx, ny, rng);
-  ibm::FluidOptions fo;
-  fo.marker_capacity = M;
-  auto g1 = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
-  auto g2 = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo);
-  ibm::FluidOptions fo_ordered = fo;
+  RandomMarkerCase c(2025);
+  auto g1 = ibm::FluidBatch::create(ibm::Backend::cuda, c.cfg, c.fo);
+  auto g2 = ibm::FluidBatch::create(ibm::Backend::cuda, c.cfg, c.fo);
+  ibm::FluidOptions fo_ordered = c.fo;
   fo_ordered.ib.spreading = ibm::Spreading::ordered;
-  auto go = ibm::FluidBatch::create(ibm::Backend::cuda, cfg, fo_ordered);
-  const std::vector<RunResult> r = random_marker_runs({g1.get(), g2.get(), go.get()}, nb, M, steps, rng);
+  auto go = ibm::FluidBatch::create(ibm::Backend::cuda, c.cfg, fo_ordered);
+  const std::vector<RunResult> r = c.run({g1.get(), g2.get(), go.get()});
   const Difference same = difference(r[0], r[1]);
   const Difference ordered = difference(r[0], r[2]);
   std::printf("[ibm cuda] two runs: forces %.3g, power %.3g, fields %.3g; fixed point vs ordered on the GPU: "

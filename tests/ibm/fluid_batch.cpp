@@ -135,23 +135,19 @@ TEST(IbmFluid, RepeatedForceDependsOnTheMarkersOnly) {
 // two runs give the same bits although their OpenMP threads add in whatever order they run
 // (tests/ibm/random_markers.h; the same check on CUDA: IbmGpu.CudaRunsAreBitwiseReproducible)
 TEST(IbmFluid, FixedPointSpreadingMatchesOrdered) {
-  const int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
-  std::mt19937 rng(2026);
-  const lbm::BatchConfig cfg = ibm_test::random_batch(nb, nx, ny, rng);
-  ibm::FluidOptions fo;
-  fo.marker_capacity = M;
+  ibm_test::RandomMarkerCase c(2026);
+  ibm::FluidOptions fo = c.fo;
   fo.ib.spreading = ibm::Spreading::ordered;
-  auto ordered = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
+  auto ordered = ibm::FluidBatch::create(ibm::Backend::cpu, c.cfg, fo);
   fo.ib.spreading = ibm::Spreading::fixed_point;
-  auto f1 = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
-  auto f2 = ibm::FluidBatch::create(ibm::Backend::cpu, cfg, fo);
-  const std::vector<ibm_test::RunResult> r =
-      ibm_test::random_marker_runs({ordered.get(), f1.get(), f2.get()}, nb, M, steps, rng);
+  auto f1 = ibm::FluidBatch::create(ibm::Backend::cpu, c.cfg, fo);
+  auto f2 = ibm::FluidBatch::create(ibm::Backend::cpu, c.cfg, fo);
+  const std::vector<ibm_test::RunResult> r = c.run({ordered.get(), f1.get(), f2.get()});
   const ibm_test::Difference d = ibm_test::difference(r[0], r[1]);
   const ibm_test::Difference same = ibm_test::difference(r[1], r[2]);
   std::printf("[fixed-point spreading, cpu] vs ordered over %d steps: forces %.3g, power %.3g, fields %.3g; two runs: "
               "%.3g, %.3g, %.3g\n",
-              steps, d.force, d.power, d.field, same.force, same.power, same.field);
+              c.steps, d.force, d.power, d.field, same.force, same.power, same.field);
   EXPECT_GT(d.force, 0.0) << "the two spreadings gave the same bits: the check does not see the spreading";
   EXPECT_LE(d.force, 1e-5);
   EXPECT_LE(d.power, 1e-5);

@@ -105,6 +105,19 @@ inline std::vector<RunResult> random_marker_runs(const std::vector<ibm::FluidBat
   return out;
 }
 
+// the set-up the random-marker tests share: 3 domains of 96 × 64 nodes, up to 120 markers,
+// 20 steps; the generator goes on from the initial fields to the markers, as one stream
+struct RandomMarkerCase {
+  static constexpr int nb = 3, nx = 96, ny = 64, M = 120, steps = 20;
+  std::mt19937 rng;
+  lbm::BatchConfig cfg;
+  ibm::FluidOptions fo;  // marker capacity M, the other options at their defaults
+  explicit RandomMarkerCase(unsigned seed) : rng(seed), cfg(random_batch(nb, nx, ny, rng)) { fo.marker_capacity = M; }
+  std::vector<RunResult> run(const std::vector<ibm::FluidBatch*>& runs) {
+    return random_marker_runs(runs, nb, M, steps, rng);
+  }
+};
+
 struct Difference {
   double force = 0.0, power = 0.0, field = 0.0;
 };
