@@ -42,9 +42,9 @@ const std::vector<sweep::MetricSpec>& episode_metrics() {
       {"body_wave_phase_span_deg", "deg", "0.5 L × dφ/ds, φ the phase of the joint angles (the bending wave), posterior joints, last 2 cycles"},
       {"body_wavelength_l", "L", "bending wavelength 360°/(dφ/ds) over the joints at s ≥ 0.45 L; NaN for a standing or headward wave"},
       {"froude_efficiency", "1", "<T><U>/(<T><U> + <P_lateral>) over the last 2 cycles (Borazjani & Sotiropoulos 2008; metrics_efficiency.h)"},
-      {"thrust_mean_n", "N", "mean thrust part of the axial fluid force, last 2 cycles"},
+      {"thrust_mean_n", "N", "mean thrust part of the axial fluid force (along the mean heading of the last 2 cycles), last 2 cycles"},
       {"power_hydro_mean_w", "W", "mean power the body delivers to the fluid, -sum over the markers of f.u, last 2 cycles"},
-      {"power_lateral_mean_w", "W", "mean power the body delivers to the fluid in its lateral motion (normal to the initial heading), last 2 cycles"},
+      {"power_lateral_mean_w", "W", "mean power the body delivers to the fluid in its lateral motion (normal to the mean heading of the last 2 cycles), last 2 cycles"},
       {"dke_mean_m3_s2", "m^3/s^2", "mean deformation kinetic energy ∫|u_d|²/2 ds, last 2 cycles"},
       {"wke_m2_s2", "m^2/s^2", "wake kinetic energy mean |u|²/2 over the wake window, last 2 cycles"},
       {"enstrophy_1_s2", "1/s^2", "mean ω²/2 over the wake window, last 2 cycles"},
@@ -147,7 +147,6 @@ struct EpisodeBatch::Episode {
   std::string message;
   long steps = 0;
   double period_s = 0.5;
-  double heading0 = kPi;
   double mass_ratio = kNaN;
 
   std::vector<CourseSample> course;
@@ -269,7 +268,6 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
     } else {
       e.period_s = e.drive.pattern.tbc_ts * 1e-3;  // reference ts = 1 ms (SPEC §1)
     }
-    e.heading0 = cfg_.heading_deg * kPi / 180.0;
     const double window = 2.0 * e.period_s;
     EnvelopeParams ep;
     ep.body_length_m = body_length_m_;
@@ -288,7 +286,6 @@ EpisodeBatch::EpisodeBatch(EpisodeConfig cfg, std::vector<std::unique_ptr<BodyPo
     fp.n_bins = cfg_.force_map_bins;
     fp.window_s = window;
     fp.sample_interval_s = cfg_.force_map_every_steps * units_.dt_s;
-    fp.initial_heading_rad = e.heading0;
     e.fmap = std::make_unique<ForceMapAccumulator>(fp);
     e.froude = std::make_unique<FroudeAccumulator>(window);
     e.dke = std::make_unique<TrailingWindow<double>>(window);
@@ -799,10 +796,8 @@ void EpisodeBatch::sample_metrics(Episode& e, int /*b*/, double t) {
     const LinkLoadsSI& f = e.fluid_loads;
     // thrust and drag from the links' forces; the powers from the marker sums of the same step
     // (compute_loads), at the velocities the markers were forced with (t_n in the explicit
-    // coupling, whose body has stepped to t_{n+1} since; U below is at t_{n+1})
-    const HydroSample h = hydro_sample(f.fx_n.data(), f.fy_n.data(), n, e.heading0, e.power);
-    const double u_fwd = cu * std::cos(e.heading0) + cv * std::sin(e.heading0);
-    e.froude->add(t, h, u_fwd);
+    // coupling, whose body has stepped to t_{n+1} since; the velocity (cu, cv) is at t_{n+1})
+    e.froude->add(t, f.fx_n.data(), f.fy_n.data(), n, e.power, cu, cv);
     if (e.steps % cfg_.force_map_every_steps == 0) {
       const auto edges = body.link_edges_m();
       e.fmap->add_segments(t, edges.data(), edges.data() + 1, f.fx_n.data(), f.fy_n.data(), n);
@@ -908,8 +903,9 @@ EpisodeResult EpisodeBatch::finish(Episode& e) {
   EnvelopeResult env = e.env->result();
   const double w_j = active_work_j(e.power_w, units_.dt_s);
   Energetics en = energetics(w_j, s.duration_s, e.body->mass_kg(), s.forward_distance_m);
-  FroudeResult fr = e.froude->result();
-  ForceMapResult fm = e.fmap->result();
+  // the window's hydrodynamic metrics in its swimming frame, the direction of U_cruise
+  FroudeResult fr = e.froude->result(s.cruise_heading_rad);
+  ForceMapResult fm = e.fmap->result(s.cruise_heading_rad);
   const double st = strouhal(1.0 / e.period_s, env.tail_excursion_pp_m, s.u_cruise_m_s);
 
   set("u_mean_bl_s", s.u_mean_bl_s);

@@ -38,9 +38,9 @@ PowerSums power_sums(const double* fx_n, const double* fy_n, const double* ux_m_
   return p;
 }
 
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double initial_heading_rad,
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double heading_rad,
                          const PowerSums& p) {
-  const double ex = std::cos(initial_heading_rad), ey = std::sin(initial_heading_rad);
+  const double ex = std::cos(heading_rad), ey = std::sin(heading_rad);
   HydroSample h;
   for (std::size_t i = 0; i < n; ++i) {
     const double fa = fx_n[i] * ex + fy_n[i] * ey;
@@ -59,23 +59,34 @@ double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_l
 
 FroudeAccumulator::FroudeAccumulator(double window_s) : window_(window_s) {}
 
-void FroudeAccumulator::add(double t_s, const HydroSample& h, double u_forward_m_s) {
-  window_.push(t_s, Sample{h, u_forward_m_s});
+void FroudeAccumulator::add(double t_s, const double* fx_n, const double* fy_n, std::size_t n,
+                            const PowerSums& p, double u_x_m_s, double u_y_m_s) {
+  Sample smp;
+  smp.f.assign(fx_n, fx_n + n);
+  smp.f.insert(smp.f.end(), fy_n, fy_n + n);
+  smp.p = p;
+  smp.ux = u_x_m_s;
+  smp.uy = u_y_m_s;
+  window_.push(t_s, std::move(smp));
 }
 
-FroudeResult FroudeAccumulator::result() const {
+FroudeResult FroudeAccumulator::result(double heading_rad) const {
   FroudeResult r;
   r.n_samples = window_.size();
   if (window_.empty()) {
     r.froude_efficiency = kNaN;
     return r;
   }
+  const double ex = std::cos(heading_rad), ey = std::sin(heading_rad);
   for (std::size_t k = 0; k < window_.size(); ++k) {
-    r.thrust_mean_n += window_[k].h.thrust_n;
-    r.drag_mean_n += window_[k].h.drag_n;
-    r.power_hydro_mean_w += window_[k].h.power_hydro_w;
-    r.power_lateral_mean_w += window_[k].h.power_lateral_w;
-    r.u_mean_m_s += window_[k].u_m_s;
+    const Sample& s = window_[k];
+    const std::size_t n = s.f.size() / 2;
+    const HydroSample h = hydro_sample(s.f.data(), s.f.data() + n, n, heading_rad, s.p);
+    r.thrust_mean_n += h.thrust_n;
+    r.drag_mean_n += h.drag_n;
+    r.power_hydro_mean_w += h.power_hydro_w;
+    r.power_lateral_mean_w += h.power_lateral_w;
+    r.u_mean_m_s += s.ux * ex + s.uy * ey;
   }
   const double n = static_cast<double>(window_.size());
   r.thrust_mean_n /= n;

@@ -9,8 +9,8 @@
 // Hydrodynamic side, per sample, from the forces of the fluid on the body f_j [N] at points j
 // that move with the body velocities u_j [m/s] (the immersed-boundary markers), summed as
 // PowerSums (xx = Σ f_x u_x, yy = Σ f_y u_y, xy = Σ (f_x u_y + f_y u_x)), and from the forces per
-// link (or point) for the axial split, along the initial heading e0 and its normal n:
-//   thrust T  = Σ_i max(f_i·e0, 0),  drag D = Σ_i min(f_i·e0, 0)  (so T + D = net axial force)
+// link (or point) for the axial split, along the swimming direction ē and its normal n:
+//   thrust T  = Σ_i max(f_i·ē, 0),  drag D = Σ_i min(f_i·ē, 0)  (so T + D = net axial force)
 //   P_hydro   = −Σ_j f_j·u_j, the power the body delivers to the fluid
 //   P_lateral = −Σ_j (f_j·n)(u_j·n), its part in the lateral motion (PowerSums::along(n))
 // The power sums are marker sums: the markers of a joint arc (and the flank ends of a nearly
@@ -21,9 +21,14 @@
 // Froude efficiency over the trailing window (last 2 cycles), after Borazjani & Sotiropoulos
 // (2008, J. Exp. Biol. 211, 1541–1558), who write it η = T U / (T U + P_lateral):
 //   η = ⟨T⟩⟨U⟩ / (⟨T⟩⟨U⟩ + ⟨P_lateral⟩)
-// with U the forward speed of the centre of mass along e0: the thrust's useful power over that
-// plus the power lost to the lateral motion. P_hydro itself is not the denominator: in
-// self-propulsion the thrust's work and the drag's cancel in it (T + D ≈ 0, u·e0 ≈ U), so
+// with U the forward speed of the centre of mass along ē: the thrust's useful power over that
+// plus the power lost to the lateral motion. ē = (cos θ̄, sin θ̄) is the swimming direction of
+// the window, θ̄ its mean heading (the episode gives SpeedMetrics::cruise_heading_rad, along
+// which U_cruise is measured). The accumulator keeps each sample's link forces, power sums and
+// centre-of-mass velocity in the lab frame and splits them at result(θ̄): along the initial
+// heading instead, a fish that has turned by 40° would count cos 40° of its thrust and speed
+// and sin² 40° of its axial power as lateral. P_hydro itself is not the denominator: in
+// self-propulsion the thrust's work and the drag's cancel in it (T + D ≈ 0, u·ē ≈ U), so
 // P_hydro ≈ P_lateral, and T U / P_hydro can exceed 1 (0.8.0 did that: 1.47). For a
 // self-propelled body T must be separated from the drag; the local split above is one choice and
 // not unique (Maertens, Triantafyllou & Yue 2015, Bioinspir. Biomim. 10, 046013, discuss why), so
@@ -35,9 +40,8 @@
 //   fsi::Energetics e = fsi::energetics(w_j, duration_s, mass_kg, speed.forward_distance_m);
 //   fsi::FroudeAccumulator fr(1.0);                                   // last 2 cycles
 //   fsi::PowerSums p = fsi::power_sums(fx, fy, ux, uy, n_markers);    // every step
-//   fsi::HydroSample h = fsi::hydro_sample(link_fx, link_fy, n_links, theta0, p);
-//   fr.add(t_s, h, u_forward_m_s);
-//   double eta = fr.result().froude_efficiency;
+//   fr.add(t_s, link_fx, link_fy, n_links, p, com_u_m_s, com_v_m_s);
+//   double eta = fr.result(speed.cruise_heading_rad).froude_efficiency;
 #pragma once
 
 #include <cstddef>
@@ -78,15 +82,15 @@ PowerSums power_sums(const double* fx_n, const double* fy_n, const double* ux_m_
                      std::size_t n);
 
 struct HydroSample {
-  double thrust_n = 0.0;         // Σ max(f·e0, 0)
-  double drag_n = 0.0;           // Σ min(f·e0, 0) (<= 0)
+  double thrust_n = 0.0;         // Σ max(f·e, 0)
+  double drag_n = 0.0;           // Σ min(f·e, 0) (<= 0)
   double power_hydro_w = 0.0;    // −Σ f·u
-  double power_lateral_w = 0.0;  // −Σ (f·n)(u·n) − spin, n ⊥ e0
+  double power_lateral_w = 0.0;  // −Σ (f·n)(u·n) − spin, n ⊥ e
 };
 
 // one instant: the axial split of n forces of the fluid on the body fx_n, fy_n [N] (per link or
-// point, lab frame) and the powers of the power sums p (markers), for the initial heading
-HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double initial_heading_rad,
+// point, lab frame) and the powers of the power sums p (markers), along e = (cos θ, sin θ)
+HydroSample hydro_sample(const double* fx_n, const double* fy_n, std::size_t n, double heading_rad,
                          const PowerSums& p);
 
 struct FroudeResult {
@@ -106,11 +110,19 @@ double froude_efficiency(double thrust_mean_n, double u_mean_m_s, double power_l
 class FroudeAccumulator {
  public:
   explicit FroudeAccumulator(double window_s);
-  void add(double t_s, const HydroSample& h, double u_forward_m_s);
-  FroudeResult result() const;
+  // one sample: the fluid's forces on n links or points (lab frame) [N], the markers' power sums
+  // p of the same step and the velocity of the centre of mass (lab frame) [m/s]
+  void add(double t_s, const double* fx_n, const double* fy_n, std::size_t n, const PowerSums& p,
+           double u_x_m_s, double u_y_m_s);
+  // the window's means, split along the swimming direction of heading θ̄ [rad]
+  FroudeResult result(double heading_rad) const;
 
  private:
-  struct Sample { HydroSample h; double u_m_s; };
+  struct Sample {
+    std::vector<double> f;  // fx of the n links, then fy [N]
+    PowerSums p;
+    double ux = 0.0, uy = 0.0;
+  };
   TrailingWindow<Sample> window_;
 };
 

@@ -20,12 +20,14 @@ ForceMapAccumulator::ForceMapAccumulator(const ForceMapParams& params)
     throw std::invalid_argument("ForceMapAccumulator: region edges must increase");
 }
 
-// lab -> fish frame of the initial heading: x_f = −e0, y_f = ẑ × x_f
-void ForceMapAccumulator::rotate(double fx, double fy, double& fxf, double& fyf) const {
-  const double c = std::cos(params_.initial_heading_rad), s = std::sin(params_.initial_heading_rad);
+namespace {
+// lab -> swimming frame of heading θ: x_f = −ē, y_f = ẑ × x_f
+void to_fish_frame(double heading_rad, double fx, double fy, double& fxf, double& fyf) {
+  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
   fxf = -c * fx - s * fy;
   fyf = s * fx - c * fy;
 }
+}  // namespace
 
 void ForceMapAccumulator::add_points(double t_s, const double* s_m, const double* fx_n,
                                      const double* fy_n, std::size_t n) {
@@ -35,10 +37,10 @@ void ForceMapAccumulator::add_points(double t_s, const double* s_m, const double
   Sample smp;
   smp.fx_n.assign(static_cast<std::size_t>(nb), 0.0);
   smp.fy_n.assign(static_cast<std::size_t>(nb), 0.0);
+  smp.region_fx_n = {0.0, 0.0, 0.0};
   smp.region_fy_n = {0.0, 0.0, 0.0};
   for (std::size_t i = 0; i < n; ++i) {
-    double fxf, fyf;
-    rotate(fx_n[i], fy_n[i], fxf, fyf);
+    const double fxf = fx_n[i], fyf = fy_n[i];
     const double sl = s_m[i] / L;
     // markers at the ends (or rounded just outside) go to the end bins
     const int b = std::clamp(static_cast<int>(std::floor(sl * nb)), 0, nb - 1);
@@ -47,7 +49,11 @@ void ForceMapAccumulator::add_points(double t_s, const double* s_m, const double
     // regions [e0, e1), [e1, e2), [e2, e3]
     for (int r = 0; r < 3; ++r) {
       const bool in = sl >= e[r] && (sl < e[r + 1] || (r == 2 && sl <= e[3]));
-      if (in) { smp.region_fy_n[r] += fyf; break; }
+      if (in) {
+        smp.region_fx_n[r] += fxf;
+        smp.region_fy_n[r] += fyf;
+        break;
+      }
     }
   }
   window_.push(t_s, std::move(smp));
@@ -61,6 +67,7 @@ void ForceMapAccumulator::add_segments(double t_s, const double* s0_m, const dou
   Sample smp;
   smp.fx_n.assign(static_cast<std::size_t>(nb), 0.0);
   smp.fy_n.assign(static_cast<std::size_t>(nb), 0.0);
+  smp.region_fx_n = {0.0, 0.0, 0.0};
   smp.region_fy_n = {0.0, 0.0, 0.0};
   auto overlap = [](double a0, double a1, double b0, double b1) {
     return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
@@ -68,8 +75,7 @@ void ForceMapAccumulator::add_segments(double t_s, const double* s0_m, const dou
   for (std::size_t i = 0; i < n; ++i) {
     const double a = s0_m[i] / L, b = s1_m[i] / L;
     if (!(b > a)) throw std::invalid_argument("ForceMapAccumulator::add_segments: need s1 > s0");
-    double fxf, fyf;
-    rotate(fx_n[i], fy_n[i], fxf, fyf);
+    const double fxf = fx_n[i], fyf = fy_n[i];
     // spread uniformly: each bin gets the fraction of the segment it overlaps
     const int k0 = std::clamp(static_cast<int>(std::floor(a * nb)), 0, nb - 1);
     const int k1 = std::clamp(static_cast<int>(std::ceil(b * nb)) - 1, 0, nb - 1);
@@ -78,12 +84,16 @@ void ForceMapAccumulator::add_segments(double t_s, const double* s0_m, const dou
       smp.fx_n[static_cast<std::size_t>(k)] += frac * fxf;
       smp.fy_n[static_cast<std::size_t>(k)] += frac * fyf;
     }
-    for (int r = 0; r < 3; ++r) smp.region_fy_n[r] += overlap(a, b, e[r], e[r + 1]) / (b - a) * fyf;
+    for (int r = 0; r < 3; ++r) {
+      const double frac = overlap(a, b, e[r], e[r + 1]) / (b - a);
+      smp.region_fx_n[r] += frac * fxf;
+      smp.region_fy_n[r] += frac * fyf;
+    }
   }
   window_.push(t_s, std::move(smp));
 }
 
-ForceMapResult ForceMapAccumulator::result() const {
+ForceMapResult ForceMapAccumulator::result(double heading_rad) const {
   const int nb = params_.n_bins;
   const double ds_m = params_.body_length_m / nb;
   ForceMapResult r;
@@ -97,11 +107,16 @@ ForceMapResult ForceMapAccumulator::result() const {
     r.t_s[k] = window_.time(k);
     const Sample& s = window_[k];
     for (int b = 0; b < nb; ++b) {
-      r.fx_n_m[k * nb + b] = s.fx_n[static_cast<std::size_t>(b)] / ds_m;
-      r.fy_n_m[k * nb + b] = s.fy_n[static_cast<std::size_t>(b)] / ds_m;
+      double fxf, fyf;
+      to_fish_frame(heading_rad, s.fx_n[static_cast<std::size_t>(b)], s.fy_n[static_cast<std::size_t>(b)], fxf, fyf);
+      r.fx_n_m[k * nb + b] = fxf / ds_m;
+      r.fy_n_m[k * nb + b] = fyf / ds_m;
     }
-    for (int g = 0; g < 3; ++g)
-      r.lateral_impulse_pos_n_s[g] += std::max(0.0, s.region_fy_n[g]) * params_.sample_interval_s;
+    for (int g = 0; g < 3; ++g) {
+      double fxf, fyf;
+      to_fish_frame(heading_rad, s.region_fx_n[g], s.region_fy_n[g], fxf, fyf);
+      r.lateral_impulse_pos_n_s[g] += std::max(0.0, fyf) * params_.sample_interval_s;
+    }
   }
   return r;
 }

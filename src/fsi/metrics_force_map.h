@@ -4,8 +4,12 @@
 // Forces are those of the fluid on the body [N] (the negative of the IB force spread, plus the
 // coupling's internal-fluid correction), given either per marker (a point at arclength s) or per
 // link (spread uniformly over the link's arclength interval [s0, s1]). Components are in the
-// fish frame of the initial heading θ0: x_f = −e0 (tailward: positive f_x is drag, −f_x thrust),
-// y_f = ẑ × x_f; for the default θ0 = π (heading −x) these are the lab x and y axes.
+// swimming frame of the window, x_f = −ē (tailward: positive f_x is drag, −f_x thrust),
+// y_f = ẑ × x_f, where ē = (cos θ̄, sin θ̄) and θ̄ is the mean heading over the window that the
+// caller gives result() (the episode: SpeedMetrics::cruise_heading_rad, the direction of
+// U_cruise). For a fish heading −x (θ̄ = π, the default start) these are the lab x and y axes.
+// Samples are kept in the lab frame and turned at result(): a fish that has turned by 40° since
+// the start is measured along its own axis, not the start's.
 //
 //   f(s_b, t)  = (force in bin b) / (bin width)       [N/m], n_bins bins evenly on [0, L]
 //   F_y,R(t)   = lateral force on region R (from the raw markers or links, not from the bins)
@@ -19,7 +23,7 @@
 //   fsi::ForceMapParams p; p.sample_interval_s = 1e-3;
 //   fsi::ForceMapAccumulator fm(p);
 //   fm.add_points(t_s, s_m, fx_n, fy_n, n_markers);      // every step
-//   fsi::ForceMapResult r = fm.result();   // r.fx_n_m[k*n_bins + b], r.lateral_impulse_pos_n_s
+//   fsi::ForceMapResult r = fm.result(speed.cruise_heading_rad);  // r.fx_n_m[k*n_bins + b], ...
 #pragma once
 
 #include <array>
@@ -35,7 +39,6 @@ struct ForceMapParams {
   int n_bins = 20;                     // bins on [0, L]
   double window_s = 1.0;               // last 2 cycles of T = 0.5 s
   double sample_interval_s = 1.0e-3;   // time each sample stands for [s]
-  double initial_heading_rad = 3.14159265358979323846;  // θ0, fixes the fish frame
   std::array<double, 4> region_edges_l{0.0, 0.3, 0.8, 1.0};  // regions [e0,e1), [e1,e2), [e2,e3]
 };
 
@@ -57,16 +60,18 @@ class ForceMapAccumulator {
   void add_segments(double t_s, const double* s0_m, const double* s1_m, const double* fx_n,
                     const double* fy_n, std::size_t n);
 
-  ForceMapResult result() const;
+  // the window's samples in the swimming frame of heading θ̄ [rad] (tail -> snout, counter-clockwise
+  // from +x)
+  ForceMapResult result(double heading_rad) const;
 
   const ForceMapParams& params() const { return params_; }
 
  private:
   struct Sample {
-    std::vector<double> fx_n, fy_n;    // force per bin, fish frame [N]
-    std::array<double, 3> region_fy_n; // lateral force per region [N]
+    std::vector<double> fx_n, fy_n;     // force per bin, lab frame [N]
+    std::array<double, 3> region_fx_n;  // force per region, lab frame [N]
+    std::array<double, 3> region_fy_n;
   };
-  void rotate(double fx, double fy, double& fxf, double& fyf) const;
   ForceMapParams params_;
   TrailingWindow<Sample> window_;
 };

@@ -132,6 +132,7 @@ SpeedMetrics speed_metrics(const std::vector<CourseSample>& c, const SpeedParams
   double xs = first.x_m, ys = first.y_m;
   if (want_s < m.duration_s) position_at(c, last.t_s - want_s, xs, ys);
   const double theta_cruise = window_mean_heading(m.cruise_window_s);
+  m.cruise_heading_rad = theta_cruise;
   const double cruise_dist = (last.x_m - xs) * std::cos(theta_cruise) + (last.y_m - ys) * std::sin(theta_cruise);
   m.u_cruise_m_s = cruise_dist / m.cruise_window_s;
   m.u_cruise_bl_s = m.u_cruise_m_s / p.body_length_m;

@@ -57,6 +57,8 @@ struct SpeedMetrics {
   double u_cruise_m_s = 0.0;
   double u_cruise_bl_s = 0.0;
   double cruise_window_s = 0.0;     // n·T, or the whole episode when shorter
+  double cruise_heading_rad = 0.0;  // ē: mean (unwrapped) heading over the cruise window, the
+                                    // swimming direction of the window's other metrics [rad]
   double lateral_drift_m = 0.0;     // (p_end − p_0)·y_f (+y for the default heading −x)
   double lateral_drift_bl = 0.0;
   double heading_change_rad = 0.0;  // last-cycle mean heading − initial heading (unwrapped),

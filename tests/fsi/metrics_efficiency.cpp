@@ -77,47 +77,82 @@ TEST(Froude, PowerSumsGiveThePowerAlongAnyDirection) {
               fsi::hydro_sample(fx, fy, n, 0.4, p).power_lateral_w - 0.25, 1e-15);
 }
 
-TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
-  // N markers translate forward at U with lateral velocities w_i = W sin(ωt − k s_i); the fluid
-  // resists the lateral motion with f_y,i = −c w_i, pushes the tail half forward with T0/(N/2)
-  // each and the head half back with the same (self-propulsion: T = D = T0). Then
-  // P_lateral = c Σ w_i², whose mean over whole cycles is c N W²/2, and the axial terms cancel
-  // in P_hydro = −Σ f·u, which is P_lateral too. Borazjani & Sotiropoulos' (2008)
-  // η = T U/(T U + P_lateral) = T0 U/(T0 U + c N W²/2); T U/P_hydro would be T0 U/(c N W²/2).
-  const int N = 50;
-  const double U = 0.1, W = 0.05, c = 0.02, T0 = 1e-3, w = 4 * kPi, k = 2 * kPi / 0.1;
-  const double p_lat = c * N * W * W / 2.0;
-  const double expect = T0 * U / (T0 * U + p_lat);
-  fsi::FroudeAccumulator fr(1.0);
-  std::vector<double> fx(N), fy(N), ux(N, -U), uy(N);
-  for (int step = 1; step <= 3000; ++step) {
-    const double t = step * 1e-3;
-    for (int i = 0; i < N; ++i) {
-      const double s = 0.1 * i / (N - 1);
-      uy[i] = W * std::sin(w * t - k * s);
-      fy[i] = -c * uy[i];
-      fx[i] = (i < N / 2 ? +1.0 : -1.0) * T0 / (N / 2);  // +x is drag for heading −x
+// N markers translate forward at U with lateral velocities w_i = W sin(ωt − k s_i); the fluid
+// resists the lateral motion with f_y,i = −c w_i, pushes the tail half forward with T0/(N/2)
+// each and the head half back with the same (self-propulsion: T = D = T0). Then
+// P_lateral = c Σ w_i², whose mean over whole cycles is c N W²/2, and the axial terms cancel
+// in P_hydro = −Σ f·u, which is P_lateral too. Borazjani & Sotiropoulos' (2008)
+// η = T U/(T U + P_lateral) = T0 U/(T0 U + c N W²/2); T U/P_hydro would be T0 U/(c N W²/2).
+// The fish swims along heading π + alpha (alpha = 0: −x); every vector is turned by alpha, and
+// each marker is a "link" of the axial split.
+struct Undulator {
+  static constexpr int N = 50;
+  static constexpr double U = 0.1, W = 0.05, c = 0.02, T0 = 1e-3;
+  static double p_lat() { return c * N * W * W / 2.0; }
+  static double eta() { return T0 * U / (T0 * U + p_lat()); }
+  static fsi::FroudeAccumulator run(double alpha) {
+    const double w = 4 * kPi, k = 2 * kPi / 0.1, ca = std::cos(alpha), sa = std::sin(alpha);
+    auto turn = [&](double x, double y, double& xr, double& yr) {
+      xr = ca * x - sa * y;
+      yr = sa * x + ca * y;
+    };
+    fsi::FroudeAccumulator fr(1.0);
+    std::vector<double> fx(N), fy(N), ux(N), uy(N);
+    for (int step = 1; step <= 3000; ++step) {
+      const double t = step * 1e-3;
+      for (int i = 0; i < N; ++i) {
+        const double s = 0.1 * i / (N - 1);
+        const double w_i = W * std::sin(w * t - k * s);
+        const double f_axial = (i < N / 2 ? +1.0 : -1.0) * T0 / (N / 2);  // +x is drag for heading −x
+        turn(f_axial, -c * w_i, fx[i], fy[i]);
+        turn(-U, w_i, ux[i], uy[i]);
+      }
+      const fsi::PowerSums p = fsi::power_sums(fx.data(), fy.data(), ux.data(), uy.data(), N);
+      double cu, cv;
+      turn(-U, 0.0, cu, cv);  // the centre of mass: the lateral velocities cancel over whole cycles
+      fr.add(t, fx.data(), fy.data(), N, p, cu, cv);
     }
-    const fsi::PowerSums p = fsi::power_sums(fx.data(), fy.data(), ux.data(), uy.data(), N);
-    fr.add(t, fsi::hydro_sample(fx.data(), fy.data(), N, kPi, p), U);
+    return fr;
   }
-  const fsi::FroudeResult r = fr.result();
+};
+
+TEST(Froude, SelfPropelledUndulatorHasTheConstructedEfficiency) {
+  const double expect = Undulator::eta(), p_lat = Undulator::p_lat(), T0 = Undulator::T0;
+  const fsi::FroudeResult r = Undulator::run(0.0).result(kPi);
   std::printf("constructed undulator: eta = %.9f (constructed %.9f; T U/P_hydro would be %.3f)\n",
-              r.froude_efficiency, expect, T0 * U / p_lat);
+              r.froude_efficiency, expect, T0 * Undulator::U / p_lat);
   EXPECT_EQ(r.n_samples, 1000u);
   EXPECT_NEAR(r.thrust_mean_n, T0, 1e-15);
   EXPECT_NEAR(r.drag_mean_n, -T0, 1e-15);
+  EXPECT_NEAR(r.u_mean_m_s, Undulator::U, 1e-12);
   EXPECT_NEAR(r.power_lateral_mean_w, p_lat, 1e-9 * p_lat);
   EXPECT_NEAR(r.power_hydro_mean_w, p_lat, 1e-9 * p_lat);
   EXPECT_NEAR(r.froude_efficiency, expect, 1e-9 * expect);
   EXPECT_LT(r.froude_efficiency, 1.0);
 }
 
+TEST(Froude, ATurnedSwimmerIsMeasuredAlongItsOwnHeading) {
+  // the same undulator swimming 40° off the start heading: split along its own heading it has
+  // the constructed efficiency; split along the start heading (as before 0.8.3), its speed
+  // shrinks by cos 40°, part of its axial power counts as lateral and η is off
+  const double alpha = 40.0 * kPi / 180.0;
+  const fsi::FroudeAccumulator fr = Undulator::run(alpha);
+  const fsi::FroudeResult own = fr.result(kPi + alpha), start = fr.result(kPi);
+  std::printf("undulator turned by 40 deg: eta %.9f along its heading, %.6f along the start heading "
+              "(constructed %.9f)\n", own.froude_efficiency, start.froude_efficiency, Undulator::eta());
+  EXPECT_NEAR(own.froude_efficiency, Undulator::eta(), 1e-9 * Undulator::eta());
+  EXPECT_NEAR(own.thrust_mean_n, Undulator::T0, 1e-12 * Undulator::T0);
+  EXPECT_NEAR(own.u_mean_m_s, Undulator::U, 1e-12);
+  EXPECT_NEAR(own.power_lateral_mean_w, Undulator::p_lat(), 1e-9 * Undulator::p_lat());
+  EXPECT_NEAR(start.u_mean_m_s, Undulator::U * std::cos(alpha), 1e-12);
+  EXPECT_GT(std::abs(start.froude_efficiency - Undulator::eta()), 0.1 * Undulator::eta());
+}
+
 TEST(Froude, EfficiencyIsUndefinedWithoutPowerInput) {
   EXPECT_TRUE(std::isnan(fsi::froude_efficiency(0.0, 0.1, 0.0)));
   EXPECT_TRUE(std::isnan(fsi::froude_efficiency(1.0, 0.1, -0.1)));
   EXPECT_NEAR(fsi::froude_efficiency(1.0, 0.1, 0.0), 1.0, 1e-15);  // no lateral loss
-  EXPECT_TRUE(std::isnan(fsi::FroudeAccumulator(1.0).result().froude_efficiency));
+  EXPECT_TRUE(std::isnan(fsi::FroudeAccumulator(1.0).result(kPi).froude_efficiency));
 }
 
 // an efficiency above 1 needs a negative lateral power, the fluid driving the body's lateral
