@@ -21,12 +21,15 @@ ForceMapAccumulator::ForceMapAccumulator(const ForceMapParams& params)
 }
 
 namespace {
-// lab -> swimming frame of heading θ: x_f = −ē, y_f = ẑ × x_f
-void to_fish_frame(double heading_rad, double fx, double fy, double& fxf, double& fyf) {
-  const double c = std::cos(heading_rad), s = std::sin(heading_rad);
-  fxf = -c * fx - s * fy;
-  fyf = s * fx - c * fy;
-}
+// lab -> swimming frame of heading θ: x_f = −ē, y_f = ẑ × x_f (cos and sin once per result())
+struct SwimmingFrame {
+  explicit SwimmingFrame(double heading_rad) : c(std::cos(heading_rad)), s(std::sin(heading_rad)) {}
+  void turn(double fx, double fy, double& fxf, double& fyf) const {
+    fxf = -c * fx - s * fy;
+    fyf = s * fx - c * fy;
+  }
+  double c, s;
+};
 }  // namespace
 
 void ForceMapAccumulator::add_points(double t_s, const double* s_m, const double* fx_n,
@@ -99,6 +102,7 @@ ForceMapResult ForceMapAccumulator::result(double heading_rad) const {
   ForceMapResult r;
   r.s_l.resize(static_cast<std::size_t>(nb));
   for (int b = 0; b < nb; ++b) r.s_l[static_cast<std::size_t>(b)] = (b + 0.5) / nb;
+  const SwimmingFrame frame(heading_rad);
   const std::size_t nt = window_.size();
   r.t_s.resize(nt);
   r.fx_n_m.resize(nt * static_cast<std::size_t>(nb));
@@ -108,13 +112,13 @@ ForceMapResult ForceMapAccumulator::result(double heading_rad) const {
     const Sample& s = window_[k];
     for (int b = 0; b < nb; ++b) {
       double fxf, fyf;
-      to_fish_frame(heading_rad, s.fx_n[static_cast<std::size_t>(b)], s.fy_n[static_cast<std::size_t>(b)], fxf, fyf);
+      frame.turn(s.fx_n[static_cast<std::size_t>(b)], s.fy_n[static_cast<std::size_t>(b)], fxf, fyf);
       r.fx_n_m[k * nb + b] = fxf / ds_m;
       r.fy_n_m[k * nb + b] = fyf / ds_m;
     }
     for (int g = 0; g < 3; ++g) {
       double fxf, fyf;
-      to_fish_frame(heading_rad, s.region_fx_n[g], s.region_fy_n[g], fxf, fyf);
+      frame.turn(s.region_fx_n[g], s.region_fy_n[g], fxf, fyf);
       r.lateral_impulse_pos_n_s[g] += std::max(0.0, fyf) * params_.sample_interval_s;
     }
   }
